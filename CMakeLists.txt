@@ -1,0 +1,132 @@
+cmake_minimum_required(VERSION 3.10)
+project(vegetation_nav)
+
+# Noetic (gcc 9) is the oldest toolchain we support: stay within C++17.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(VEGNAV_WERROR "Treat warnings in our own code as errors" ON)
+set(VEGNAV_WARNINGS -Wall -Wextra)
+if(VEGNAV_WERROR)
+  list(APPEND VEGNAV_WARNINGS -Werror)
+endif()
+
+set(ROS_COMPONENTS roscpp nodelet pluginlib tf2 tf2_ros tf2_msgs message_filters
+    sensor_msgs nav_msgs geometry_msgs visualization_msgs std_msgs diagnostic_updater
+    diagnostic_msgs rosbag)
+find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS})
+find_package(Eigen3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(octomap REQUIRED)
+find_package(ompl REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR NAMES svm.h PATH_SUFFIXES libsvm REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES vegetation_nav_core vegetation_nav_nodelets
+  CATKIN_DEPENDS ${ROS_COMPONENTS}
+)
+
+# ---------------------------------------------------------------------------------------
+# vegetation_nav_core: ROS-free. Every src/core/*.cpp belongs to it. Catkin include paths
+# are deliberately not visible here, so a stray ROS include fails to compile.
+file(GLOB VEGNAV_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/core/*.cpp)
+add_library(vegetation_nav_core SHARED ${VEGNAV_CORE_SOURCES})
+target_include_directories(vegetation_nav_core PUBLIC
+  ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIR} ${OCTOMAP_INCLUDE_DIRS}
+  ${OMPL_INCLUDE_DIRS} ${LIBSVM_INCLUDE_DIR})
+target_link_libraries(vegetation_nav_core PUBLIC
+  ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES} ${LIBSVM_LIBRARY} PkgConfig::FFTW3 Threads::Threads)
+target_compile_options(vegetation_nav_core PRIVATE ${VEGNAV_WARNINGS})
+set_target_properties(vegetation_nav_core PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_LIB_DESTINATION})
+
+# ---------------------------------------------------------------------------------------
+# vegetation_nav_nodelets: thin ROS glue (message conversions in src/ros, one nodelet per
+# src/nodelets/*.cpp).
+file(GLOB VEGNAV_ROS_SOURCES CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/src/ros/*.cpp ${PROJECT_SOURCE_DIR}/src/nodelets/*.cpp)
+add_library(vegetation_nav_nodelets SHARED ${VEGNAV_ROS_SOURCES})
+target_include_directories(vegetation_nav_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(vegetation_nav_nodelets PUBLIC vegetation_nav_core ${catkin_LIBRARIES})
+target_compile_options(vegetation_nav_nodelets PRIVATE ${VEGNAV_WARNINGS})
+add_dependencies(vegetation_nav_nodelets ${catkin_EXPORTED_TARGETS})
+
+# ---------------------------------------------------------------------------------------
+# Tools: every src/tools/<name>.cpp is `rosrun vegetation_nav <name>`.
+file(GLOB VEGNAV_TOOL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tools/*.cpp)
+foreach(src ${VEGNAV_TOOL_SOURCES})
+  get_filename_component(tool ${src} NAME_WE)
+  add_executable(${tool} ${src})
+  target_link_libraries(${tool} vegetation_nav_nodelets vegetation_nav_core)
+  target_compile_options(${tool} PRIVATE ${VEGNAV_WARNINGS})
+  set_target_properties(${tool} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endforeach()
+
+# ---------------------------------------------------------------------------------------
+# Fuzz targets (clang + libFuzzer only): every fuzz/fuzz_<name>.cpp.
+option(VEGNAV_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+if(VEGNAV_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
+install(TARGETS vegetation_nav_core vegetation_nav_nodelets
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/vegetation_nav/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch rviz config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  # test/core/test_<name>.cpp: gtests of the ROS-free core.
+  file(GLOB VEGNAV_CORE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/core/test_*.cpp)
+  foreach(src ${VEGNAV_CORE_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
+    target_link_libraries(${name} vegetation_nav_core gtest_main)
+    target_compile_options(${name} PRIVATE ${VEGNAV_WARNINGS})
+  endforeach()
+  # test/ros/test_<name>.cpp: gtests of the ROS glue (conversions, nodelet helpers).
+  file(GLOB VEGNAV_ROS_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/ros/test_*.cpp)
+  foreach(src ${VEGNAV_ROS_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
+    target_link_libraries(${name} vegetation_nav_nodelets vegetation_nav_core gtest_main)
+    target_compile_options(${name} PRIVATE ${VEGNAV_WARNINGS})
+  endforeach()
+  # test/rostest/<name>.test: rostests; test/rostest/node_<name>.cpp: their C++ test nodes.
+  file(GLOB VEGNAV_ROSTEST_NODES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/rostest/node_*.cpp)
+  foreach(src ${VEGNAV_ROSTEST_NODES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} EXCLUDE_FROM_ALL ${src})
+    target_link_libraries(${name} vegetation_nav_nodelets vegetation_nav_core ${GTEST_LIBRARIES})
+    target_include_directories(${name} SYSTEM PRIVATE ${GTEST_INCLUDE_DIRS})
+    target_compile_options(${name} PRIVATE ${VEGNAV_WARNINGS})
+    set_target_properties(${name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+    add_dependencies(tests ${name})
+  endforeach()
+  file(GLOB VEGNAV_ROSTESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
+  foreach(t ${VEGNAV_ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+  file(GLOB VEGNAV_LAUNCH_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/launch/*.launch)
+  foreach(l ${VEGNAV_LAUNCH_FILES})
+    roslaunch_add_file_check(${l} USE_TEST_DEPENDENCIES)
+  endforeach()
+endif()
