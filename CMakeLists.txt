@@ -78,8 +78,8 @@ endforeach()
 
 # ---------------------------------------------------------------------------------------
 # Fuzz targets (clang + libFuzzer only): every fuzz/fuzz_<name>.cpp.
-option(VEGNAV_FUZZ "Build libFuzzer targets (needs clang)" OFF)
-if(VEGNAV_FUZZ)
+# Built by `tests` and run by ctest when clang++ is found (see fuzz/CMakeLists.txt).
+if(CATKIN_ENABLE_TESTING)
   add_subdirectory(fuzz)
 endif()
 

@@ -1,0 +1,133 @@
+#pragma once
+/// @file The simulated world: a material raster and height field (the ground, incl. curbs,
+/// ramps, ditches and the grass canopy) plus 3D primitives (walls, buildings, trunks, bushes,
+/// boxes, columns), with ray casting accelerated by coarse grids. Map frame, z up, metres.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vegetation_nav/core/material.hpp"
+
+namespace vegetation_nav {
+namespace sim {
+
+/// Human-readable material name ("asphalt", ...), "unknown" for out-of-range ids.
+const char* materialName(Material m);
+
+/// A solid primitive standing in the world.
+struct Primitive {
+  enum class Type : uint8_t { Box = 0, Cylinder = 1, Ellipsoid = 2 };
+  Type type = Type::Box;
+  Material material = Material::Box;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< [m] map
+  /// [m] Box: half extents (x, y, z in the box frame); Cylinder: (radius, radius, half height)
+  /// (vertical axis); Ellipsoid: semi-axes (x, y, z in the box frame).
+  Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5);
+  double yaw = 0.0;  ///< [rad] rotation about z (Box, Ellipsoid)
+};
+
+/// One ray-cast result.
+struct RayHit {
+  double range = 0.0;                                 ///< [m] along the unit direction
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, facing the ray origin side
+  Material material = Material::None;
+  double wetness = 0.0;    ///< [0,1] surface wetness at the hit (sensor model input)
+  double variation = 0.0;  ///< [-1,1] smooth per-patch variation (reflectance jitter)
+};
+
+class World {
+ public:
+  World() = default;
+  /// A flat (height 0) world of nx * ny cells of `resolution` m, lower-left corner (x0, y0),
+  /// filled with `fill`.
+  World(double x0, double y0, int nx, int ny, double resolution, Material fill);
+
+  // --- geometry of the raster
+  double originX() const { return x0_; }
+  double originY() const { return y0_; }
+  int sizeX() const { return nx_; }
+  int sizeY() const { return ny_; }
+  double resolution() const { return res_; }
+  bool inside(double x, double y) const;
+  /// Cell index of (x, y); false if outside.
+  bool cellOf(double x, double y, int* ix, int* iy) const;
+
+  // --- queries (outside the raster: height 0, Material::None)
+  /// [m] top of the visible surface (grass canopy included).
+  double heightAt(double x, double y) const;
+  /// [m] what wheels stand on: heightAt minus the grass canopy.
+  double supportAt(double x, double y) const;
+  Material materialAt(double x, double y) const;
+  /// Unit surface normal of the ground at (x, y) from the height field (curb steps excluded).
+  Eigen::Vector3d normalAt(double x, double y) const;
+  /// Smooth per-patch fields in [0,1], deterministic in (seed, x, y): `channel` 0 = reflectance
+  /// variation, 1 = wetness, 2..7 free for other uses.
+  double patchField(double x, double y, int channel) const;
+
+  /// Casts a ray from `origin` along `dir` (need not be unit) up to `max_range` [m]. True on a
+  /// hit, with range, normal (unit, towards the origin side) and material.
+  bool raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range,
+               double* range, Eigen::Vector3d* normal, Material* material) const;
+  /// Same, filling a RayHit (also wetness / variation for the sensor model).
+  bool raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range,
+               RayHit* hit) const;
+
+  // --- building (scenarios)
+  void setCell(int ix, int iy, Material m, float height, float canopy = 0.f);
+  Material cellMaterial(int ix, int iy) const { return mat_[idx(ix, iy)]; }
+  float cellHeight(int ix, int iy) const { return h_[idx(ix, iy)]; }
+  float cellCanopy(int ix, int iy) const { return canopy_[idx(ix, iy)] * 0.001f; }
+  /// Fills the axis-aligned rectangle [x0,x1] x [y0,y1] with material m at `height` (+canopy).
+  void fillRect(double x0, double y0, double x1, double y1, Material m, double height,
+                double canopy = 0.0);
+  /// Oriented rectangle: centre, length along `yaw`, width across it.
+  void fillOrientedRect(double cx, double cy, double yaw, double length, double width, Material m,
+                        double height, double canopy = 0.0);
+  void addPrimitive(const Primitive& p);
+  const std::vector<Primitive>& primitives() const { return prims_; }
+  /// Must be called after building and before ray casting (builds the acceleration grids).
+  void finalize();
+
+  // --- metadata (stored in the truth file)
+  std::string scenario;
+  uint64_t seed = 0;
+  bool has_goal = false;
+  double goal_x = 0.0, goal_y = 0.0;
+
+  /// Grass step below which a height change between cells is rendered as a slope, not a wall.
+  static constexpr double kStepThreshold = 0.035;
+
+  /// Writes the ground-truth file (text header, then uint8 materials and float32 heights, row
+  /// major, x fastest; format in docs/simulator.md). Atomic (temporary file + rename).
+  bool writeTruth(const std::string& path, std::string* err) const;
+  /// Reads a file written by writeTruth; false + *err on a malformed or truncated file.
+  bool readTruth(const std::string& path, std::string* err);
+
+ private:
+  size_t idx(int ix, int iy) const { return static_cast<size_t>(iy) * nx_ + ix; }
+  bool raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
+                      Eigen::Vector3d* n, int* hit_ix, int* hit_iy) const;
+  bool raycastPrims(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
+                    Eigen::Vector3d* n, Material* m) const;
+
+  double x0_ = 0.0, y0_ = 0.0, res_ = 0.05;
+  int nx_ = 0, ny_ = 0;
+  std::vector<Material> mat_;
+  std::vector<float> h_;
+  std::vector<uint8_t> canopy_;  ///< [mm] grass canopy above the support
+  std::vector<Primitive> prims_;
+  // coarse terrain blocks (max height per kBlock x kBlock cells)
+  static constexpr int kBlock = 16;
+  int bx_ = 0, by_ = 0;
+  std::vector<float> block_max_;
+  // primitive grid
+  double pcell_ = 4.0;
+  int px_ = 0, py_ = 0;
+  double pz_max_ = 0.0;
+  std::vector<std::vector<uint32_t>> pgrid_;
+  double terrain_max_ = 0.0;
+};
+
+}  // namespace sim
+}  // namespace vegetation_nav

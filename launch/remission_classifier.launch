@@ -1,0 +1,24 @@
+<launch>
+  <!-- Vegetation from remission: sweep (PointCloud2 from the SweepAssembler) -> classified
+       (the sweep plus a p_vegetation field). See docs/remission.md. -->
+  <arg name="manager" default="" doc="Name of a running nodelet manager to load into; empty = start a standalone nodelet"/>
+  <arg name="model" default="" doc="Model path prefix (required): PREFIX.model (libsvm) and PREFIX.meta, written by train_remission or evaluate_remission --save"/>
+  <arg name="sweep" default="sweep" doc="Input topic: organized sweep cloud (fields x y z remission range incidence beam scan)"/>
+  <arg name="classified" default="classified" doc="Output topic: the sweep plus FLOAT32 p_vegetation"/>
+  <arg name="max_range" default="5.0" doc="[m] only closer points are classified (paper: 5.0 m); others get p = prior"/>
+  <arg name="prior" default="0.5" doc="p_vegetation of points without evidence (beyond max_range, outside the trained feature box, invalid)"/>
+  <arg name="use_lut" default="true" doc="true = lookup table with trilinear interpolation; false = exact libsvm per point (slow)"/>
+  <arg name="lazy" default="true" doc="Subscribe to the sweep only while classified has subscribers"/>
+
+  <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
+  <node pkg="nodelet" type="nodelet" name="remission_classifier"
+        args="$(arg _mode) vegetation_nav/RemissionClassifier $(arg manager)" output="screen">
+    <remap from="sweep" to="$(arg sweep)"/>
+    <remap from="classified" to="$(arg classified)"/>
+    <param name="model" value="$(arg model)"/>
+    <param name="max_range" value="$(arg max_range)"/>
+    <param name="prior" value="$(arg prior)"/>
+    <param name="use_lut" value="$(arg use_lut)"/>
+    <param name="lazy" value="$(arg lazy)"/>
+  </node>
+</launch>

@@ -1,0 +1,156 @@
+// vegetation_nav/RemissionClassifier: sweep (PointCloud2) -> classified (the same cloud plus a
+// FLOAT32 `p_vegetation` field). The model (<~model>.model / .meta, written by
+// train_remission) is loaded once at init; a bad model is reported and the nodelet stays up
+// without publishing. The work is in the ROS-free RemissionClassifier.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <boost/make_shared.hpp>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "vegetation_nav/core/remission_classifier.hpp"
+#include "vegetation_nav/ros/sweep_conversions.hpp"
+
+namespace vegetation_nav {
+
+class RemissionClassifierNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    RemissionClassifierConfig c;  // defaults are the core's
+    pnh.param("max_range", c.max_range, c.max_range);
+    pnh.param("prior", c.prior, c.prior);
+    pnh.param("use_lut", c.use_lut, c.use_lut);
+    pnh.param("lut_range_nodes", c.lut_range_nodes, c.lut_range_nodes);
+    pnh.param("lut_incidence_nodes", c.lut_incidence_nodes, c.lut_incidence_nodes);
+    pnh.param("lut_remission_nodes", c.lut_remission_nodes, c.lut_remission_nodes);
+    pnh.param("lut_interpolate_logit", c.lut_interpolate_logit, c.lut_interpolate_logit);
+    pnh.param("lut_threads", c.lut_threads, c.lut_threads);
+    lazy_ = pnh.param("lazy", true);
+    std::string why;
+    if (!c.validate(&why)) {
+      NODELET_ERROR("RemissionClassifier: invalid parameters (%s); using the defaults",
+                    why.c_str());
+      config_error_ = why;
+      c = RemissionClassifierConfig();
+    }
+    classifier_ = std::make_unique<RemissionClassifier>(c);
+    model_ = pnh.param<std::string>("model", "");
+    if (model_.empty()) {
+      model_error_ = "parameter ~model (path prefix of <prefix>.model/.meta) is not set";
+    } else if (!classifier_->load(model_, &why)) {
+      model_error_ = why;
+    }
+    if (!model_error_.empty()) {
+      NODELET_ERROR("RemissionClassifier: no model, nothing will be published: %s",
+                    model_error_.c_str());
+    } else {
+      const auto& md = classifier_->metadata();
+      auto get = [&](const char* k) {
+        auto it = md.find(k);
+        return it == md.end() ? std::string("?") : it->second;
+      };
+      NODELET_INFO("RemissionClassifier: model %s (sensor %s, mounting %s, %zu support vectors, "
+                   "CV accuracy %.4f), %s, max_range %.2f m",
+                   model_.c_str(), get("sensor").c_str(), get("mounting").c_str(),
+                   classifier_->svm()->supportVectors(), classifier_->svm()->cvAccuracy(),
+                   c.use_lut ? "lookup table" : "exact libsvm", c.max_range);
+    }
+
+    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    diag_->setHardwareID("none");
+    diag_->add("remission_classifier", this, &RemissionClassifierNodelet::diagnose);
+    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
+      diag_->update();
+    });
+    auto connect = [this](const ros::SingleSubscriberPublisher&) { updateSubscription(); };
+    pub_ = nh.advertise<sensor_msgs::PointCloud2>("classified", 2, connect, connect);
+    updateSubscription();
+  }
+
+  /// Lazy: listen to sweeps only while somebody listens to the output (and a model exists).
+  void updateSubscription() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const bool want = model_error_.empty() && (!lazy_ || pub_.getNumSubscribers() > 0);
+    if (want && !sub_) {
+      sub_ = getNodeHandle().subscribe("sweep", 2, &RemissionClassifierNodelet::callback, this);
+    } else if (!want && sub_) {
+      sub_.shutdown();
+    }
+  }
+
+  void callback(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++received_;
+    std::string why;
+    if (!fromMsg(*msg, &sweep_, &why)) {
+      ++rejected_;
+      NODELET_WARN_THROTTLE(5.0, "RemissionClassifier: sweep rejected (%lu so far): %s",
+                            static_cast<unsigned long>(rejected_), why.c_str());
+      return;
+    }
+    classifier_->classify(sweep_, &p_, &stats_);
+    // One new message: the input's bytes and p_vegetation are written in one pass.
+    auto out = boost::make_shared<sensor_msgs::PointCloud2>();
+    if (!appendFloatFields(*msg, {ExtraFloatField{"p_vegetation", &p_}}, out.get(), &why)) {
+      ++rejected_;
+      NODELET_WARN_THROTTLE(5.0, "RemissionClassifier: cannot append p_vegetation: %s",
+                            why.c_str());
+      return;
+    }
+    ++published_;
+    pub_.publish(sensor_msgs::PointCloud2ConstPtr(std::move(out)));  // never touched again
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!model_error_.empty()) {
+      stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no model: %s",
+                    model_error_.c_str());
+    } else if (!config_error_.empty()) {
+      stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "invalid parameters (%s), defaults used",
+                    config_error_.c_str());
+    } else if (rejected_ > last_rejected_) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "malformed sweeps since the last report");
+    } else if (!sub_) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle (no subscriber to classified)");
+    } else {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    }
+    last_rejected_ = rejected_;
+    stat.add("model", model_);
+    stat.add("sweeps_received", received_);
+    stat.add("sweeps_rejected", rejected_);
+    stat.add("sweeps_published", published_);
+    stat.add("points", stats_.points);
+    stat.add("points_classified", stats_.classified);
+    stat.add("points_vegetation", stats_.vegetation);
+    stat.add("points_invalid", stats_.invalid);
+    stat.add("points_beyond_range", stats_.beyond_range);
+    stat.add("points_outside_feature_box", stats_.outside_box);
+  }
+
+  std::mutex mutex_;
+  std::unique_ptr<RemissionClassifier> classifier_;
+  std::string model_, model_error_, config_error_;
+  bool lazy_ = true;
+  ros::Subscriber sub_;
+  ros::Publisher pub_;
+  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::Timer diag_timer_;
+  Sweep sweep_;
+  std::vector<float> p_;
+  RemissionStats stats_;
+  uint64_t received_ = 0, rejected_ = 0, published_ = 0, last_rejected_ = 0;
+};
+
+}  // namespace vegetation_nav
+
+PLUGINLIB_EXPORT_CLASS(vegetation_nav::RemissionClassifierNodelet, nodelet::Nodelet)

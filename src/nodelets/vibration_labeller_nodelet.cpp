@@ -1,0 +1,262 @@
+// VibrationLabeller nodelet: imu/data + odom -> vibration windows -> SVM -> labels for the sweep
+// points the wheels rolled over (core: LabellingPipeline). Publishes `labels` and keeps the
+// training-set CSV up to date (whole file rewritten atomically, at most every flush_period).
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "vegetation_nav/core/labeller.hpp"
+#include "vegetation_nav/core/training_set.hpp"
+#include "vegetation_nav/core/vibration_classifier.hpp"
+#include "vegetation_nav/ros/conversions.hpp"
+#include "vegetation_nav/ros/sweep_conversions.hpp"
+
+namespace vegetation_nav {
+
+class VibrationLabellerNodelet : public nodelet::Nodelet {
+ public:
+  ~VibrationLabellerNodelet() override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    writeCsv();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const VibrationLabellerConfig d;
+    VibrationLabellerConfig c;
+    c.cell_size = pnh.param("cell_size", d.cell_size);
+    c.max_points = std::size_t(pnh.param("max_points", int(d.max_points)));
+    c.max_age = pnh.param("max_age", d.max_age);
+    c.wheel_track = pnh.param("wheel_track", d.wheel_track);
+    c.wheelbase = pnh.param("wheelbase", d.wheelbase);
+    c.wheel_width = pnh.param("wheel_width", d.wheel_width);
+    c.contact_length = pnh.param("contact_length", d.contact_length);
+    c.min_height = pnh.param("min_height", d.min_height);
+    c.max_height = pnh.param("max_height", d.max_height);
+    c.min_probability = pnh.param("min_probability", d.min_probability);
+    c.border_distance = pnh.param("border_distance", d.border_distance);
+    c.path_step = pnh.param("path_step", d.path_step);
+    c.max_pose_gap = pnh.param("max_pose_gap", d.max_pose_gap);
+    c.max_range = pnh.param("max_range", d.max_range);
+    model_path_ = pnh.param<std::string>("model", "");
+    csv_path_ = pnh.param<std::string>("training_set", "");
+    flush_period_ = pnh.param("flush_period", 5.0);
+    max_samples_ = std::size_t(std::max(0, pnh.param("max_samples", 2000000)));
+    const bool append = pnh.param("append", true);
+
+    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+    diag_->setHardwareID("vibration_labeller");
+    diag_->add("labeller", this, &VibrationLabellerNodelet::diagnose);
+
+    std::string why;
+    if (!c.validate(&why)) {
+      error_ = "invalid parameters: " + why;
+    } else if (model_path_.empty()) {
+      error_ = "parameter ~model (vibration model prefix from train_vibration) is not set";
+    } else {
+      std::shared_ptr<VibrationClassifier> model = VibrationClassifier::load(model_path_, &why);
+      if (!model) error_ = "cannot load vibration model: " + why;
+      else pipeline_ = std::make_unique<LabellingPipeline>(model, c);
+    }
+    if (!error_.empty()) {
+      NODELET_ERROR("%s", error_.c_str());
+    }
+    if (!csv_path_.empty() && append) {
+      std::vector<TrainingSample> old;
+      if (readTrainingSetCsv(csv_path_, &old, &why)) {
+        samples_ = std::move(old);
+        NODELET_INFO("appending to %s (%zu samples)", csv_path_.c_str(), samples_.size());
+      }
+    }
+    pub_ = nh.advertise<sensor_msgs::PointCloud2>("labels", 5);
+    imu_sub_ = nh.subscribe("imu/data", 500, &VibrationLabellerNodelet::onImu, this,
+                            ros::TransportHints().tcpNoDelay());
+    odom_sub_ = nh.subscribe("odom", 200, &VibrationLabellerNodelet::onOdom, this);
+    sweep_sub_ = nh.subscribe("sweep", 5, &VibrationLabellerNodelet::onSweep, this);
+    if (flush_period_ > 0.0 && !csv_path_.empty())
+      timer_ = nh.createWallTimer(ros::WallDuration(flush_period_),
+                                  [this](const ros::WallTimerEvent&) {
+                                    std::lock_guard<std::mutex> lock(mutex_);
+                                    writeCsv();
+                                  });
+    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
+                                     [this](const ros::WallTimerEvent&) { diag_->update(); });
+  }
+
+  VibrationLabeller::Output sink() {
+    return [this](const LabelledSample& s) { batch_.push_back(s.sample); };
+  }
+
+  void onImu(const sensor_msgs::Imu::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pipeline_) return;
+    VibrationImuSample s;
+    s.stamp = m->header.stamp.toSec();
+    s.acc[0] = m->linear_acceleration.x;
+    s.acc[1] = m->linear_acceleration.y;
+    s.acc[2] = m->linear_acceleration.z;
+    s.gyro[0] = m->angular_velocity.x;
+    s.gyro[1] = m->angular_velocity.y;
+    s.gyro[2] = m->angular_velocity.z;
+    pipeline_->addImu(s, sink());
+    publishBatch(m->header.stamp);
+  }
+
+  void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pipeline_) return;
+    odom_frame_ = m->header.frame_id;
+    pipeline_->addOdom(m->header.stamp.toSec(), fromMsg(m->pose.pose), m->twist.twist.linear.x,
+                       m->twist.twist.angular.z, sink());
+    publishBatch(m->header.stamp);
+  }
+
+  void onSweep(const sensor_msgs::PointCloud2::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pipeline_) return;
+    Sweep sweep;
+    std::string why;
+    if (!fromMsg(*m, &sweep, &why)) {
+      ++bad_sweeps_;
+      NODELET_WARN_THROTTLE(10.0, "dropping malformed sweep: %s", why.c_str());
+      return;
+    }
+    if (!odom_frame_.empty() && strip(sweep.frame_id) != strip(odom_frame_)) {
+      ++frame_mismatch_;
+      NODELET_WARN_THROTTLE(10.0, "sweep frame '%s' != odom frame '%s': sweep ignored",
+                            sweep.frame_id.c_str(), odom_frame_.c_str());
+      return;
+    }
+    sweep_frame_ = sweep.frame_id;
+    pipeline_->addSweep(sweep);
+  }
+
+  static std::string strip(const std::string& f) {
+    return !f.empty() && f[0] == '/' ? f.substr(1) : f;
+  }
+
+  void publishBatch(const ros::Time& stamp) {
+    if (batch_.empty()) return;
+    for (const auto& s : batch_) {
+      if (samples_.size() < max_samples_) {
+        samples_.push_back(s);
+        dirty_ = true;
+      } else {
+        ++samples_over_limit_;
+      }
+    }
+    if (pub_.getNumSubscribers() > 0) {
+      sensor_msgs::PointCloud2 msg;
+      msg.header.stamp = stamp;
+      msg.header.frame_id = sweep_frame_.empty() ? odom_frame_ : sweep_frame_;
+      sensor_msgs::PointCloud2Modifier mod(msg);
+      mod.setPointCloud2Fields(8, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
+                               sensor_msgs::PointField::FLOAT32, "z", 1,
+                               sensor_msgs::PointField::FLOAT32, "range", 1,
+                               sensor_msgs::PointField::FLOAT32, "incidence", 1,
+                               sensor_msgs::PointField::FLOAT32, "remission", 1,
+                               sensor_msgs::PointField::FLOAT32, "label", 1,
+                               sensor_msgs::PointField::FLOAT32, "probability", 1,
+                               sensor_msgs::PointField::FLOAT32);
+      mod.resize(batch_.size());
+      sensor_msgs::PointCloud2Iterator<float> it(msg, "x");
+      for (const auto& s : batch_) {
+        it[0] = s.x;
+        it[1] = s.y;
+        it[2] = s.z;
+        it[3] = s.range;
+        it[4] = s.incidence;
+        it[5] = s.remission;
+        it[6] = float(s.label);
+        it[7] = s.probability;
+        ++it;
+      }
+      pub_.publish(msg);
+    }
+    batch_.clear();
+  }
+
+  void writeCsv() {
+    if (csv_path_.empty() || !dirty_) return;
+    std::string why;
+    if (writeTrainingSetCsv(csv_path_, samples_, &why)) {
+      dirty_ = false;
+      ++csv_writes_;
+    } else {
+      ++csv_failures_;
+      csv_error_ = why;
+      NODELET_ERROR_THROTTLE(10.0, "cannot write training set: %s", why.c_str());
+    }
+  }
+
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_.empty()) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, error_);
+      return;
+    }
+    const VibrationStreamStats& w = pipeline_->windowStats();
+    const VibrationLabellerStats& l = pipeline_->labellerStats();
+    if (csv_failures_ > 0 && !csv_error_.empty())
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "training set: " + csv_error_);
+    else if (w.imu_samples == 0)
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no IMU data");
+    else
+      stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
+    stat.add("imu_samples", w.imu_samples);
+    stat.add("imu_nan", w.nan_samples);
+    stat.add("imu_gaps", w.gaps);
+    stat.add("imu_out_of_order", w.out_of_order);
+    stat.add("windows_complete", w.windows_complete);
+    stat.add("windows_broken", w.windows_broken);
+    stat.add("windows_no_odom", w.windows_no_odom);
+    stat.add("windows_no_pose", l.windows_no_pose);
+    stat.add("windows_vegetation", l.windows_vegetation);
+    stat.add("windows_street", l.windows_street);
+    stat.add("windows_low_probability", l.windows_low_probability);
+    stat.add("sweeps", l.sweeps);
+    stat.add("bad_sweeps", bad_sweeps_);
+    stat.add("sweep_frame_mismatch", frame_mismatch_);
+    stat.add("indexed_points", pipeline_->labeller().indexedPoints());
+    stat.add("candidates", l.candidates);
+    stat.add("samples_vegetation", l.kept_vegetation);
+    stat.add("samples_street", l.kept_street);
+    stat.add("dropped_border", l.dropped_border);
+    stat.add("dropped_low_probability", l.dropped_low_probability);
+    stat.add("share_kept", l.shareKept());
+    stat.add("training_set_samples", samples_.size());
+    stat.add("samples_over_limit", samples_over_limit_);
+    stat.add("csv_writes", csv_writes_);
+    stat.add("csv_failures", csv_failures_);
+  }
+
+  std::mutex mutex_;
+  std::unique_ptr<LabellingPipeline> pipeline_;
+  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::Publisher pub_;
+  ros::Subscriber imu_sub_, odom_sub_, sweep_sub_;
+  ros::WallTimer timer_, diag_timer_;
+  std::string model_path_, csv_path_, error_, csv_error_, odom_frame_, sweep_frame_;
+  double flush_period_ = 5.0;
+  std::size_t max_samples_ = 2000000;
+  std::vector<TrainingSample> batch_, samples_;
+  bool dirty_ = false;
+  std::uint64_t bad_sweeps_ = 0, frame_mismatch_ = 0, samples_over_limit_ = 0, csv_writes_ = 0,
+                csv_failures_ = 0;
+};
+
+}  // namespace vegetation_nav
+
+PLUGINLIB_EXPORT_CLASS(vegetation_nav::VibrationLabellerNodelet, nodelet::Nodelet)

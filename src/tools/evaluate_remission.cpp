@@ -1,0 +1,380 @@
+// Evaluates the remission classifier the way the paper's Sec. VI-B does: train on simulated
+// training locations (seeds other than --seed), test on the simulated test location (--seed),
+// print the Table I confusion matrix and the baselines' accuracies as `key: value` lines.
+// Labels come from the simulator's ground truth (vegetation vs street materials) until the
+// self-supervised VibrationLabeller output is wired in.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vegetation_nav/core/baselines.hpp"
+#include "vegetation_nav/core/remission_classifier.hpp"
+#include "vegetation_nav/core/remission_dataset.hpp"
+#include "vegetation_nav/core/sim/world.hpp"
+#include "vegetation_nav/core/svm.hpp"
+#include "vegetation_nav/core/training_set.hpp"
+
+using namespace vegetation_nav;
+
+namespace {
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: evaluate_remission [--seed N] [--train-seeds a,b,...] [--duration S]\n"
+               "         [--max-range M] [--search-samples N] [--train-samples N] [--threads N]\n"
+               "         [--coarse] [--save PREFIX] [--write-training-set FILE.csv]\n"
+               "         [--write-test-set FILE.csv] [--collect-only] [--model PREFIX] [--quiet]\n"
+               "  --model PREFIX      evaluate this model instead of training one\n"
+               "  --write-errors F    misclassified test points (with true material) as CSV\n"
+               "  --seed N            test world (scenario 'test'), default 1\n"
+               "  --train-seeds LIST  training worlds (scenario 'training'), default N+100,N+101\n"
+               "  --duration S        simulate only S seconds per world (0 = whole path)\n"
+               "  --coarse            log2 step 2 instead of the paper's full grid\n"
+               "  --exclude LIST      street/vegetation materials left out of training and test\n"
+               "                      (default 'curb': the street/grass border, as in the paper;\n"
+               "                      'none' keeps every isStreet/isVegetation material)\n");
+}
+
+struct Confusion {
+  uint64_t tp = 0, fp = 0, fn = 0, tn = 0;
+  void add(int truth, int pred) {
+    if (pred == 1) (truth == 1 ? tp : fp)++;
+    else (truth == 1 ? fn : tn)++;
+  }
+  uint64_t n() const { return tp + fp + fn + tn; }
+  double accuracy() const { return n() ? double(tp + tn) / n() : 0.0; }
+  double precision() const { return tp + fp ? double(tp) / (tp + fp) : 0.0; }
+  double recall() const { return tp + fn ? double(tp) / (tp + fn) : 0.0; }
+};
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+bool collect(const std::string& scenario, uint64_t seed, double duration, double max_range,
+             const std::vector<bool>& excluded, std::vector<LabelledPoint>* out,
+             uint64_t* n_excluded, SimSweepInfo* info, std::string* err) {
+  SimSweepConfig c;
+  c.scenario = scenario;
+  c.seed = seed;
+  c.duration = duration;
+  std::vector<LabelledPoint>* dst = out;
+  double amin = 0, ainc = 0;
+  SimSweepInfo* inf = info;
+  return simulateSweeps(
+      c,
+      [&](const Sweep& sw, const std::vector<Material>& truth) {
+        amin = inf->angle_min;
+        ainc = inf->angle_increment;
+        const std::size_t first = dst->size();
+        collectLabelledPoints(sw, truth, amin, ainc, max_range, dst);
+        std::size_t keep = first;
+        for (std::size_t k = first; k < dst->size(); ++k) {
+          if (excluded[static_cast<std::size_t>((*dst)[k].material)]) {
+            ++*n_excluded;
+            continue;
+          }
+          (*dst)[keep++] = (*dst)[k];
+        }
+        dst->resize(keep);
+      },
+      info, err);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  uint64_t seed = 1;
+  std::vector<uint64_t> train_seeds;
+  double duration = 0.0, max_range = 5.0;
+  std::size_t search_samples = 3000, train_samples = 20000;
+  int threads = 2;
+  bool coarse = false, quiet = false, collect_only = false;
+  std::string save_prefix, csv_out, test_csv_out, model_in, errors_out, exclude = "curb";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        usage();
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--train-seeds") {
+      std::stringstream ss(next());
+      std::string tok;
+      while (std::getline(ss, tok, ',')) train_seeds.push_back(std::strtoull(tok.c_str(), nullptr, 10));
+    } else if (a == "--duration") duration = std::atof(next().c_str());
+    else if (a == "--max-range") max_range = std::atof(next().c_str());
+    else if (a == "--search-samples") search_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--train-samples") train_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--threads") threads = std::atoi(next().c_str());
+    else if (a == "--coarse") coarse = true;
+    else if (a == "--quiet") quiet = true;
+    else if (a == "--collect-only") collect_only = true;
+    else if (a == "--save") save_prefix = next();
+    else if (a == "--model") model_in = next();
+    else if (a == "--write-errors") errors_out = next();
+    else if (a == "--exclude") exclude = next();
+    else if (a == "--write-training-set") csv_out = next();
+    else if (a == "--write-test-set") test_csv_out = next();
+    else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else {
+      std::fprintf(stderr, "evaluate_remission: unknown argument '%s'\n", a.c_str());
+      usage();
+      return 2;
+    }
+  }
+  if (train_seeds.empty()) train_seeds = {seed + 100, seed + 101};
+  for (uint64_t s : train_seeds)
+    if (s == seed) {
+      std::fprintf(stderr, "evaluate_remission: training seeds must differ from --seed\n");
+      return 2;
+    }
+  std::vector<bool> excluded(static_cast<std::size_t>(Material::Count), false);
+  {
+    std::stringstream ss(exclude);
+    std::string tok;
+    while (std::getline(ss, tok, ',')) {
+      if (tok.empty() || tok == "none") continue;
+      bool found = false;
+      for (int m = 0; m < static_cast<int>(Material::Count); ++m)
+        if (tok == sim::materialName(static_cast<Material>(m))) {
+          excluded[static_cast<std::size_t>(m)] = true;
+          found = true;
+        }
+      if (!found) {
+        std::fprintf(stderr, "evaluate_remission: unknown material '%s' in --exclude\n", tok.c_str());
+        return 2;
+      }
+    }
+  }
+  uint64_t n_excluded_train = 0, n_excluded_test = 0;
+  std::string err;
+  const double t0 = now();
+
+  // ---- training data (simulator ground truth labels) ----
+  std::vector<LabelledPoint> train;
+  SimSweepInfo info;
+  for (uint64_t s : train_seeds) {
+    if (!collect("training", s, duration, max_range, excluded, &train, &n_excluded_train, &info,
+                 &err)) {
+      std::fprintf(stderr, "evaluate_remission: simulating training seed %llu: %s\n",
+                   static_cast<unsigned long long>(s), err.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "training world seed %llu: %llu sweeps (%llu misaligned), %zu points so far\n",
+                 static_cast<unsigned long long>(s), static_cast<unsigned long long>(info.sweeps),
+                 static_cast<unsigned long long>(info.sweeps_misaligned), train.size());
+  }
+  const std::string sensor = info.sensor, platform = info.platform + "/" + info.tilt_mode;
+  std::vector<LabelledPoint> test;
+  SimSweepInfo test_info;
+  if (!collect("test", seed, duration, max_range, excluded, &test, &n_excluded_test, &test_info,
+               &err)) {
+    std::fprintf(stderr, "evaluate_remission: simulating test seed: %s\n", err.c_str());
+    return 1;
+  }
+  const double t_sim = now();
+  std::fprintf(stderr, "test world seed %llu: %llu sweeps, %zu points (%.1f s simulating)\n",
+               static_cast<unsigned long long>(seed),
+               static_cast<unsigned long long>(test_info.sweeps), test.size(), t_sim - t0);
+
+  std::vector<std::vector<double>> X;
+  std::vector<int> y;
+  std::vector<double> rem;
+  X.reserve(train.size());
+  for (const LabelledPoint& p : train) {
+    X.push_back({p.range, p.incidence, p.remission});
+    y.push_back(p.label);
+    rem.push_back(p.remission);
+  }
+  for (const auto& job : {std::make_pair(&csv_out, &train), std::make_pair(&test_csv_out, &test)}) {
+    if (job.first->empty()) continue;
+    std::vector<TrainingSample> ts;
+    for (const LabelledPoint& p : *job.second) {
+      TrainingSample s;
+      s.range = p.range;
+      s.incidence = p.incidence;
+      s.remission = p.remission;
+      s.label = p.label;
+      ts.push_back(s);
+    }
+    if (!writeTrainingSetCsv(*job.first, ts, &err)) {
+      std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+      return 1;
+    }
+  }
+
+  if (collect_only) return 0;
+  const bool skip_baselines = std::getenv("EVAL_REMISSION_SKIP_BASELINES") != nullptr;
+
+  // ---- remission SVM ----
+  SvmTrainConfig tc;
+  tc.threads = threads;
+  tc.max_search_samples = search_samples;
+  tc.max_train_samples = train_samples;
+  tc.seed = seed * 7919 + 17;
+  if (coarse) tc.log2_step = 2;
+  auto progress = [&](const SvmGridPoint& g, std::size_t done, std::size_t total) {
+    if (!quiet)
+      std::fprintf(stderr, "grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.4f\n", done,
+                   total, g.log2_l, g.log2_c, g.cv_accuracy);
+  };
+  std::shared_ptr<const SvmClassifier> svm(
+      model_in.empty() ? SvmClassifier::train(X, y, tc, progress, &err)
+                       : SvmClassifier::load(model_in, &err));
+  if (!svm) {
+    std::fprintf(stderr, "evaluate_remission: training failed: %s\n", err.c_str());
+    return 1;
+  }
+  const double t_train = now();
+  if (!save_prefix.empty() &&
+      !svm->save(save_prefix, RemissionClassifier::modelMetadata(sensor, platform, max_range), &err)) {
+    std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+    return 1;
+  }
+  RemissionClassifierConfig rc;
+  rc.max_range = max_range;
+  RemissionClassifier clf(rc);
+  if (!clf.setModel(svm, &err)) {
+    std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+    return 1;
+  }
+  Confusion lut, exact;
+  uint64_t outside = 0;
+  std::vector<uint64_t> mat_n(static_cast<std::size_t>(Material::Count), 0),
+      mat_err(static_cast<std::size_t>(Material::Count), 0);
+  std::vector<uint64_t> range_n(12, 0), range_err(12, 0);
+  FILE* ef = errors_out.empty() ? nullptr : std::fopen(errors_out.c_str(), "w");
+  if (ef) std::fprintf(ef, "range,incidence,remission,label,material,p_vegetation\n");
+  for (const LabelledPoint& p : test) {
+    RemissionOutcome o;
+    const double pl = clf.probabilityLut(p.range, p.incidence, p.remission, &o);
+    if (o != RemissionOutcome::Classified) {
+      ++outside;
+      continue;
+    }
+    const int pred = pl >= 0.5 ? 1 : 0;
+    lut.add(p.label, pred);
+    const std::size_t mi = static_cast<std::size_t>(p.material);
+    const std::size_t ri = std::min<std::size_t>(11, static_cast<std::size_t>(p.range * 2.0));
+    ++mat_n[mi];
+    ++range_n[ri];
+    if (pred != p.label) {
+      if (ef)
+        std::fprintf(ef, "%.4f,%.4f,%.1f,%d,%s,%.4f\n", p.range, p.incidence, p.remission, p.label,
+                     sim::materialName(p.material), pl);
+      ++mat_err[mi];
+      ++range_err[ri];
+    }
+    exact.add(p.label, clf.probabilityExact(p.range, p.incidence, p.remission) >= 0.5 ? 1 : 0);
+  }
+  if (ef) std::fclose(ef);
+  const double t_eval = now();
+
+  if (skip_baselines) {
+    std::printf("remission_precision: %.6f\nremission_recall: %.6f\n", lut.precision(),
+                lut.recall());
+    return 0;
+  }
+  // ---- baseline 1: one remission threshold ----
+  RemissionThreshold thr;
+  if (!thr.fit(rem, y, &err)) {
+    std::fprintf(stderr, "evaluate_remission: threshold: %s\n", err.c_str());
+    return 1;
+  }
+  Confusion thr_c;
+  for (const LabelledPoint& p : test) thr_c.add(p.label, thr.predict(p.remission));
+
+  // ---- baseline 2: range-difference roughness SVM ----
+  std::vector<std::vector<double>> Xr;
+  std::vector<int> yr;
+  for (const LabelledPoint& p : train)
+    if (p.roughness_valid) {
+      Xr.push_back({p.roughness, p.range});
+      yr.push_back(p.label);
+    }
+  SvmTrainConfig rtc = tc;
+  rtc.log2_step = 2;  // the baseline gets the coarse grid (its grid is not given in the paper)
+  rtc.max_train_samples = std::min<std::size_t>(train_samples, 10000);
+  std::unique_ptr<SvmClassifier> rough(SvmClassifier::train(Xr, yr, rtc, nullptr, &err));
+  if (!rough) {
+    std::fprintf(stderr, "evaluate_remission: range-difference SVM: %s\n", err.c_str());
+    return 1;
+  }
+  Confusion rd;
+  for (const LabelledPoint& p : test)
+    if (p.roughness_valid) {
+      const double x[2] = {p.roughness, p.range};
+      rd.add(p.label, rough->predict(x));
+    }
+  const double t_end = now();
+
+  std::printf("labels: simulator_ground_truth\n");
+  std::printf("test_seed: %llu\n", static_cast<unsigned long long>(seed));
+  std::printf("train_seeds:");
+  for (uint64_t s : train_seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
+  std::printf("\n");
+  std::printf("max_range: %g\n", max_range);
+  std::printf("excluded_materials: %s\n", exclude.c_str());
+  std::printf("train_points_excluded: %llu\ntest_points_excluded: %llu\n",
+              static_cast<unsigned long long>(n_excluded_train),
+              static_cast<unsigned long long>(n_excluded_test));
+  std::printf("train_points: %zu\n", train.size());
+  std::printf("train_vegetation: %zu\n", static_cast<std::size_t>(std::count(y.begin(), y.end(), 1)));
+  std::printf("test_points: %zu\n", test.size());
+  std::printf("sweeps_misaligned: %llu\n",
+              static_cast<unsigned long long>(info.sweeps_misaligned + test_info.sweeps_misaligned));
+  std::printf("svm_log2_l: %g\nsvm_log2_c: %g\nsvm_cv_accuracy: %.6f\n", svm->log2L(), svm->log2C(),
+              svm->cvAccuracy());
+  std::printf("svm_support_vectors: %zu\nsvm_training_samples: %zu\n", svm->supportVectors(),
+              svm->trainingSamples());
+  std::printf("platt_a: %.6g\nplatt_b: %.6g\nplatt_sign_disagreements: %zu\n", svm->plattA(),
+              svm->plattB(), svm->plattSignDisagreements());
+  std::printf("# Table I (rows: predicted, columns: true)   vegetation   street\n");
+  std::printf("#   vegetation %26llu %8llu\n", static_cast<unsigned long long>(lut.tp),
+              static_cast<unsigned long long>(lut.fp));
+  std::printf("#   street     %26llu %8llu\n", static_cast<unsigned long long>(lut.fn),
+              static_cast<unsigned long long>(lut.tn));
+  std::printf("table_veg_as_veg: %llu\ntable_street_as_veg: %llu\n",
+              static_cast<unsigned long long>(lut.tp), static_cast<unsigned long long>(lut.fp));
+  std::printf("table_veg_as_street: %llu\ntable_street_as_street: %llu\n",
+              static_cast<unsigned long long>(lut.fn), static_cast<unsigned long long>(lut.tn));
+  std::printf("remission_outside_box: %llu\n", static_cast<unsigned long long>(outside));
+  std::printf("remission_precision: %.6f\n", lut.precision());
+  std::printf("remission_recall: %.6f\n", lut.recall());
+  std::printf("remission_accuracy: %.6f\n", lut.accuracy());
+  for (std::size_t m = 0; m < mat_n.size(); ++m)
+    if (mat_n[m])
+      std::printf("remission_errors_%s: %llu\nremission_points_%s: %llu\n",
+                  sim::materialName(static_cast<Material>(m)),
+                  static_cast<unsigned long long>(mat_err[m]),
+                  sim::materialName(static_cast<Material>(m)),
+                  static_cast<unsigned long long>(mat_n[m]));
+  for (std::size_t r = 0; r < range_n.size(); ++r)
+    if (range_n[r])
+      std::printf("remission_error_rate_range_%02d_%02ddm: %.6f\n", static_cast<int>(r * 5),
+                  static_cast<int>(r * 5 + 5), double(range_err[r]) / range_n[r]);
+  std::printf("remission_exact_precision: %.6f\n", exact.precision());
+  std::printf("remission_exact_recall: %.6f\n", exact.recall());
+  std::printf("threshold_value: %.1f\n", thr.threshold);
+  std::printf("threshold_accuracy: %.6f\n", thr_c.accuracy());
+  std::printf("range_difference_points: %llu\n", static_cast<unsigned long long>(rd.n()));
+  std::printf("range_difference_accuracy: %.6f\n", rd.accuracy());
+  std::printf("range_difference_cv_accuracy: %.6f\n", rough->cvAccuracy());
+  std::printf("time_simulate_s: %.1f\ntime_train_s: %.1f\ntime_evaluate_s: %.1f\ntime_baselines_s: %.1f\n",
+              t_sim - t0, t_train - t_sim, t_eval - t_train, t_end - t_eval);
+  return 0;
+}

@@ -1,0 +1,137 @@
+// Trains the remission classifier from a training-set CSV (see training_set.hpp / README):
+//   train_remission --input set.csv --output model/prefix [--sensor S] [--mounting M] ...
+// Writes <prefix>.model (libsvm) and <prefix>.meta; prints one line per grid point and the
+// result as `key: value` lines.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "vegetation_nav/core/remission_classifier.hpp"
+#include "vegetation_nav/core/svm.hpp"
+#include "vegetation_nav/core/training_set.hpp"
+
+using namespace vegetation_nav;
+
+namespace {
+void usage() {
+  std::fprintf(stderr,
+               "usage: train_remission --input SET.csv --output PREFIX [--sensor NAME]\n"
+               "         [--mounting NAME] [--max-range M] [--min-probability P] [--threads N]\n"
+               "         [--search-samples N] [--train-samples N] [--seed N] [--coarse]\n"
+               "         [--log2-l MIN:MAX] [--log2-c MIN:MAX]\n"
+               "  SET.csv: header naming at least range,incidence,remission,label (1 = vegetation)\n"
+               "  --max-range M        train only on points closer than M m (default 5.0)\n"
+               "  --min-probability P  skip samples whose labeller confidence is below P (0)\n"
+               "  --search-samples N   stratified subsample for the grid search (3000, 0 = all)\n"
+               "  --train-samples N    stratified subsample for the final model (20000, 0 = all)\n"
+               "  --coarse             log2 step 2 instead of the paper's full grid\n"
+               "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string input, output, sensor = "unknown", mounting = "unknown";
+  double max_range = 5.0, min_probability = 0.0;
+  SvmTrainConfig tc;
+  tc.max_train_samples = 20000;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "train_remission: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--input") input = next();
+    else if (a == "--output") output = next();
+    else if (a == "--sensor") sensor = next();
+    else if (a == "--mounting") mounting = next();
+    else if (a == "--max-range") max_range = std::atof(next().c_str());
+    else if (a == "--min-probability") min_probability = std::atof(next().c_str());
+    else if (a == "--threads") tc.threads = std::atoi(next().c_str());
+    else if (a == "--search-samples") tc.max_search_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--train-samples") tc.max_train_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--seed") tc.seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--coarse") tc.log2_step = 2;
+    else if (a == "--log2-l" || a == "--log2-c") {
+      const std::string v = next();
+      int lo = 0, hi = 0;
+      if (std::sscanf(v.c_str(), "%d:%d", &lo, &hi) != 2) {
+        std::fprintf(stderr, "train_remission: %s wants MIN:MAX\n", a.c_str());
+        return 2;
+      }
+      (a == "--log2-l" ? tc.log2_l_min : tc.log2_c_min) = lo;
+      (a == "--log2-l" ? tc.log2_l_max : tc.log2_c_max) = hi;
+    }
+    else if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else {
+      std::fprintf(stderr, "train_remission: unknown argument '%s'\n", a.c_str());
+      usage();
+      return 2;
+    }
+  }
+  if (input.empty() || output.empty()) {
+    usage();
+    return 2;
+  }
+  if (!(max_range > 0.0)) {
+    std::fprintf(stderr, "train_remission: --max-range must be > 0\n");
+    return 2;
+  }
+  std::string err;
+  std::vector<TrainingSample> samples;
+  if (!readTrainingSetCsv(input, &samples, &err)) {
+    std::fprintf(stderr, "train_remission: %s\n", err.c_str());
+    return 1;
+  }
+  std::vector<std::vector<double>> X;
+  std::vector<int> y;
+  std::size_t skipped_range = 0, skipped_prob = 0;
+  for (const TrainingSample& s : samples) {
+    if (!(s.range <= max_range)) {
+      ++skipped_range;
+      continue;
+    }
+    if (s.probability < min_probability) {
+      ++skipped_prob;
+      continue;
+    }
+    X.push_back({s.range, s.incidence, s.remission});
+    y.push_back(s.label);
+  }
+  std::size_t n_veg = 0;
+  for (int v : y) n_veg += static_cast<std::size_t>(v);
+  std::printf("samples_read: %zu\nsamples_beyond_max_range: %zu\nsamples_low_probability: %zu\n",
+              samples.size(), skipped_range, skipped_prob);
+  std::printf("samples_used: %zu\nsamples_vegetation: %zu\nsamples_street: %zu\n", y.size(), n_veg,
+              y.size() - n_veg);
+  std::fflush(stdout);
+  auto progress = [](const SvmGridPoint& g, std::size_t done, std::size_t total) {
+    std::printf("grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.5f\n", done, total, g.log2_l,
+                g.log2_c, g.cv_accuracy);
+    std::fflush(stdout);
+  };
+  auto svm = SvmClassifier::train(X, y, tc, progress, &err);
+  if (!svm) {
+    std::fprintf(stderr, "train_remission: %s\n", err.c_str());
+    return 1;
+  }
+  auto md = RemissionClassifier::modelMetadata(sensor, mounting, max_range);
+  md["training_set"] = input;
+  if (!svm->save(output, md, &err)) {
+    std::fprintf(stderr, "train_remission: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("log2_l: %g\nlog2_c: %g\ncv_accuracy: %.6f\n", svm->log2L(), svm->log2C(),
+              svm->cvAccuracy());
+  std::printf("support_vectors: %zu\ntraining_samples: %zu\nplatt_a: %.6g\nplatt_b: %.6g\n",
+              svm->supportVectors(), svm->trainingSamples(), svm->plattA(), svm->plattB());
+  std::printf("platt_sign_disagreements: %zu\nmodel: %s.model\nmeta: %s.meta\n",
+              svm->plattSignDisagreements(), output.c_str(), output.c_str());
+  return 0;
+}
