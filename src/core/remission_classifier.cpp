@@ -39,8 +39,9 @@ RemissionClassifier::RemissionClassifier(const RemissionClassifierConfig& config
 }
 RemissionClassifier::~RemissionClassifier() = default;
 
-std::map<std::string, std::string> RemissionClassifier::modelMetadata(
-    const std::string& sensor, const std::string& mounting, double max_range) {
+std::map<std::string, std::string> RemissionClassifier::modelMetadata(const std::string& sensor,
+                                                                      const std::string& mounting,
+                                                                      double max_range) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.17g", max_range);
   return {{"model_type", "remission"},
@@ -81,8 +82,7 @@ bool RemissionClassifier::setModel(std::shared_ptr<const SvmClassifier> svm, std
 }
 
 bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,
-                                  const std::map<std::string, std::string>& md,
-                                  std::string* err) {
+                                  const std::map<std::string, std::string>& md, std::string* err) {
   if (svm->dims() != 3) {
     setErr(err, "remission model needs 3 features, has " + std::to_string(svm->dims()));
     return false;
@@ -172,6 +172,8 @@ bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,
   for (int j = 0; j < 3; ++j) {
     lut_lo_[j] = lo[j];
     lut_inv_step_[j] = inv[j];
+    lut_lo_f_[j] = static_cast<float>(lo[j]);
+    lut_inv_step_f_[j] = static_cast<float>(inv[j]);
     lut_n_[j] = n[j];
   }
   lut_.swap(lut);
@@ -179,8 +181,7 @@ bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,
 }
 
 RemissionOutcome RemissionClassifier::gate(double r, double i, double m) const {
-  if (!std::isfinite(r) || !std::isfinite(i) || !std::isfinite(m))
-    return RemissionOutcome::Invalid;
+  if (!std::isfinite(r) || !std::isfinite(i) || !std::isfinite(m)) return RemissionOutcome::Invalid;
   if (r > config_.max_range) return RemissionOutcome::BeyondRange;
   if (!box_.contains(r, i, m)) return RemissionOutcome::OutsideBox;
   return RemissionOutcome::Classified;
@@ -201,28 +202,30 @@ double RemissionClassifier::probabilityLut(double range, double incidence, doubl
   const RemissionOutcome o = gate(range, incidence, remission);
   if (outcome) *outcome = o;
   if (o != RemissionOutcome::Classified) return config_.prior;
-  const double v[3] = {range, incidence, remission};
-  int i0[3];
-  double w[3];
+  // Single precision is plenty here (the table holds floats) and about twice as fast.
+  const float v[3] = {static_cast<float>(range), static_cast<float>(incidence),
+                      static_cast<float>(remission)};
+  std::size_t i0[3];
+  float w[3];
   for (int j = 0; j < 3; ++j) {
-    const double u = (v[j] - lut_lo_[j]) * lut_inv_step_[j];
+    const float u = (v[j] - lut_lo_f_[j]) * lut_inv_step_f_[j];
     int k = static_cast<int>(u);
-    k = std::min(std::max(k, 0), lut_n_[j] - 2);
-    i0[j] = k;
-    w[j] = std::min(std::max(u - k, 0.0), 1.0);
+    k = k < 0 ? 0 : (k > lut_n_[j] - 2 ? lut_n_[j] - 2 : k);
+    i0[j] = static_cast<std::size_t>(k);
+    const float f = u - static_cast<float>(k);
+    w[j] = f < 0.0f ? 0.0f : (f > 1.0f ? 1.0f : f);
   }
   const std::size_t s2 = 1, s1 = static_cast<std::size_t>(lut_n_[2]),
                     s0 = s1 * static_cast<std::size_t>(lut_n_[1]);
-  const float* c = &lut_[static_cast<std::size_t>(i0[0]) * s0 + static_cast<std::size_t>(i0[1]) * s1 +
-                         static_cast<std::size_t>(i0[2])];
-  const double c00 = c[0] + w[2] * (c[s2] - c[0]);
-  const double c01 = c[s1] + w[2] * (c[s1 + s2] - c[s1]);
-  const double c10 = c[s0] + w[2] * (c[s0 + s2] - c[s0]);
-  const double c11 = c[s0 + s1] + w[2] * (c[s0 + s1 + s2] - c[s0 + s1]);
-  const double c0 = c00 + w[1] * (c01 - c00);
-  const double c1 = c10 + w[1] * (c11 - c10);
-  const double val = c0 + w[0] * (c1 - c0);
-  return config_.lut_interpolate_logit ? sigmoid(val) : val;
+  const float* c = &lut_[i0[0] * s0 + i0[1] * s1 + i0[2]];
+  const float c00 = c[0] + w[2] * (c[s2] - c[0]);
+  const float c01 = c[s1] + w[2] * (c[s1 + s2] - c[s1]);
+  const float c10 = c[s0] + w[2] * (c[s0 + s2] - c[s0]);
+  const float c11 = c[s0 + s1] + w[2] * (c[s0 + s1 + s2] - c[s0 + s1]);
+  const float c0 = c00 + w[1] * (c01 - c00);
+  const float c1 = c10 + w[1] * (c11 - c10);
+  const float val = c0 + w[0] * (c1 - c0);
+  return config_.lut_interpolate_logit ? 1.0f / (1.0f + std::exp(-val)) : val;
 }
 
 double RemissionClassifier::probability(double range, double incidence, double remission,
@@ -248,9 +251,15 @@ void RemissionClassifier::classify(const Sweep& sweep, std::vector<float>* p,
         ++local.classified;
         if (prob >= 0.5) ++local.vegetation;
         break;
-      case RemissionOutcome::Invalid: ++local.invalid; break;
-      case RemissionOutcome::BeyondRange: ++local.beyond_range; break;
-      case RemissionOutcome::OutsideBox: ++local.outside_box; break;
+      case RemissionOutcome::Invalid:
+        ++local.invalid;
+        break;
+      case RemissionOutcome::BeyondRange:
+        ++local.beyond_range;
+        break;
+      case RemissionOutcome::OutsideBox:
+        ++local.outside_box;
+        break;
     }
   }
   if (stats) {

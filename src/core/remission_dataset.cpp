@@ -35,8 +35,7 @@ class SweepSink : public sim::SimSink {
   }
   void onJoint(const sim::SimJoint& j) override {
     joints_.push_back(j);
-    while (joints_.size() > 2 && joints_[1].stamp < joints_.back().stamp - 2.0)
-      joints_.pop_front();
+    while (joints_.size() > 2 && joints_[1].stamp < joints_.back().stamp - 2.0) joints_.pop_front();
   }
   void onScan(const sim::SimScan& s) override {
     pending_.push_back(s);
@@ -187,8 +186,8 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
   return true;
 }
 
-void collectLabelledPoints(const Sweep& sweep, const std::vector<Material>& truth,
-                           double angle_min, double angle_increment, double max_range,
+void collectLabelledPoints(const Sweep& sweep, const std::vector<Material>& truth, double angle_min,
+                           double angle_increment, double max_range,
                            std::vector<LabelledPoint>* out) {
   if (truth.size() != sweep.points.size()) return;
   std::vector<RangeDifferenceFeature> rough;

@@ -213,7 +213,12 @@ void buildTraining(Builder& b, Scenario* s, double v, bool test_variant) {
   const double xa = b.uni(8, 12), xb = xa + b.uni(20, 24);
   const double xt = b.uni(44, 50);  // the street turns into a tiled pedestrian zone here
   b.paved(-15, -3, xt, 3, Material::Asphalt, 0.0);
-  b.tiles(xt, -3, 75, 3, 0.0, b.uni(0.3, 0.5), b.uni(0.3, 0.7));
+  // Clean joints where the wheels roll: like the paper's training area (street and lawn), so
+  // that a paved vibration label never lands on grass growing between tiles. The joint-share
+  // draw is kept so that the rest of the layout stays the same for a seed.
+  const double tile = b.uni(0.3, 0.5);
+  (void)b.uni(0.3, 0.7);
+  b.tiles(xt, -3, 75, 3, 0.0, tile, 0.0);
   b.dashedX(-15 + b.uni(0, 3), xt - 1, 0.0);
   b.curbX(-15, 75, -3.15, -3.0);
   b.tiles(-15, -5.5, 75, -3.15, kCurb);

@@ -60,7 +60,8 @@ std::vector<std::size_t> stratifiedSubsample(const std::vector<int>& y, std::siz
   }
   std::size_t take_pos = static_cast<std::size_t>(
       std::llround(static_cast<double>(n) * pos.size() / static_cast<double>(y.size())));
-  take_pos = std::min(pos.size(), std::max<std::size_t>(take_pos, std::min<std::size_t>(pos.size(), 1)));
+  take_pos =
+      std::min(pos.size(), std::max<std::size_t>(take_pos, std::min<std::size_t>(pos.size(), 1)));
   std::size_t take_neg = std::min(neg.size(), n - std::min(n, take_pos));
   std::vector<std::size_t> out(pos.begin(), pos.begin() + static_cast<std::ptrdiff_t>(take_pos));
   out.insert(out.end(), neg.begin(), neg.begin() + static_cast<std::ptrdiff_t>(take_neg));
@@ -232,7 +233,8 @@ bool fitPlatt(const std::vector<double>& f, const std::vector<int>& y, bool fix_
     double v = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const double z = f[i] * A_ + B_;
-      v += z >= 0 ? t[i] * z + std::log1p(std::exp(-z)) : (t[i] - 1.0) * z + std::log1p(std::exp(z));
+      v +=
+          z >= 0 ? t[i] * z + std::log1p(std::exp(-z)) : (t[i] - 1.0) * z + std::log1p(std::exp(z));
     }
     return v;
   };
@@ -302,12 +304,12 @@ struct SvmClassifier::Impl {
   std::vector<SvmGridPoint> grid;
   // Owned model: SVs in libsvm order (first nsv[0] belong to label[0]).
   std::size_t l = 0;
-  std::vector<double> sv_dense;   // l * dims, scaled units
-  std::vector<double> coef;       // l, oriented: f = sum coef_i k(x, sv_i) - rho_oriented
-  std::vector<double> coef_raw;   // l, libsvm's own sv_coef
-  std::vector<svm_node> nodes;    // l * (dims + 1)
+  std::vector<double> sv_dense;  // l * dims, scaled units
+  std::vector<double> coef;      // l, oriented: f = sum coef_i k(x, sv_i) - rho_oriented
+  std::vector<double> coef_raw;  // l, libsvm's own sv_coef
+  std::vector<svm_node> nodes;   // l * (dims + 1)
   std::vector<svm_node*> sv_ptrs;
-  double rho = 0.0;               // libsvm's own rho
+  double rho = 0.0;  // libsvm's own rho
   int label[2] = {1, -1};
   int nsv[2] = {0, 0};
   double* coef_ptr[1] = {nullptr};
@@ -471,8 +473,8 @@ std::unique_ptr<SvmClassifier> SvmClassifier::train(const std::vector<std::vecto
   std::size_t n_pos = 0;
   for (std::size_t i = 0; i < X.size(); ++i) {
     if (X[i].size() != d) {
-      setErr(err, "SVM training: row " + std::to_string(i) + " has " +
-                      std::to_string(X[i].size()) + " features, expected " + std::to_string(d));
+      setErr(err, "SVM training: row " + std::to_string(i) + " has " + std::to_string(X[i].size()) +
+                      " features, expected " + std::to_string(d));
       return nullptr;
     }
     for (double v : X[i])
@@ -592,8 +594,9 @@ std::unique_ptr<SvmClassifier> SvmClassifier::train(const std::vector<std::vecto
   for (std::size_t g = 1; g < total; ++g) {
     const auto& pb = points[best];
     const auto& pg = points[g];
-    if (acc[g] > acc[best] || (acc[g] == acc[best] && (pg.first > pb.first ||
-                                                      (pg.first == pb.first && pg.second < pb.second))))
+    if (acc[g] > acc[best] ||
+        (acc[g] == acc[best] &&
+         (pg.first > pb.first || (pg.first == pb.first && pg.second < pb.second))))
       best = g;
   }
   m.grid.reserve(total);
@@ -610,8 +613,9 @@ std::unique_ptr<SvmClassifier> SvmClassifier::train(const std::vector<std::vecto
     return nullptr;
   }
   if (!(m.platt_a < 0.0)) {
-    setErr(err, "SVM training: Platt fit gave A >= 0 (decision values carry no class "
-                "information at the best grid point)");
+    setErr(err,
+           "SVM training: Platt fit gave A >= 0 (decision values carry no class "
+           "information at the best grid point)");
     return nullptr;
   }
   for (std::size_t i = 0; i < ns; ++i) {
@@ -662,16 +666,18 @@ bool SvmClassifier::save(const std::string& prefix,
                          std::string* err) const {
   const Impl& m = *impl_;
   static const std::set<std::string> reserved = {
-      "format", "version", "dims", "scale_min", "scale_max", "platt_a", "platt_b", "log2_l",
-      "log2_c", "gamma", "cv_accuracy", "training_samples", "search_samples",
-      "support_vectors", "grid_points", "platt_sign_disagreements"};
+      "format",         "version",         "dims",        "scale_min",
+      "scale_max",      "platt_a",         "platt_b",     "log2_l",
+      "log2_c",         "gamma",           "cv_accuracy", "training_samples",
+      "search_samples", "support_vectors", "grid_points", "platt_sign_disagreements"};
   for (const auto& kv : metadata) {
     if (reserved.count(kv.first)) {
       setErr(err, "metadata key '" + kv.first + "' is reserved");
       return false;
     }
     if (kv.first.empty() ||
-        kv.first.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+        kv.first.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
             std::string::npos) {
       setErr(err, "metadata key '" + kv.first + "' must be [A-Za-z0-9_]+");
       return false;
@@ -877,8 +883,8 @@ std::unique_ptr<SvmClassifier> SvmClassifier::loadFromStrings(
       have_label = true;
     } else if (key == "nr_sv") {
       long long a = 0, b = 0;
-      if (tok.size() != 3 || !parseLong(tok[1], &a) || !parseLong(tok[2], &b) || a < 0 ||
-          b < 0 || a > (1LL << 30) || b > (1LL << 30))
+      if (tok.size() != 3 || !parseLong(tok[1], &a) || !parseLong(tok[2], &b) || a < 0 || b < 0 ||
+          a > (1LL << 30) || b > (1LL << 30))
         return fail(where + "nr_sv must be two non-negative integers");
       m.nsv[0] = static_cast<int>(a);
       m.nsv[1] = static_cast<int>(b);
@@ -897,8 +903,9 @@ std::unique_ptr<SvmClassifier> SvmClassifier::loadFromStrings(
   }
   if (!have_type || !have_kernel || !have_gamma || !have_nr || !have_total || !have_rho ||
       !have_label || !have_nsv)
-    return fail("model header incomplete (need svm_type, kernel_type, gamma, nr_class, "
-                "total_sv, rho, label, nr_sv)");
+    return fail(
+        "model header incomplete (need svm_type, kernel_type, gamma, nr_class, "
+        "total_sv, rho, label, nr_sv)");
   if (!have_sv) return fail("model has no 'SV' section (truncated?)");
   if (static_cast<long long>(m.nsv[0]) + m.nsv[1] != total_sv)
     return fail("model nr_sv " + std::to_string(m.nsv[0]) + " + " + std::to_string(m.nsv[1]) +

@@ -31,8 +31,8 @@ std::vector<std::string> splitCsv(const std::string& line) {
   std::size_t start = 0;
   while (true) {
     std::size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos
-                                                                       : comma - start)));
+    out.push_back(
+        trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -51,8 +51,8 @@ bool parseNumber(const std::string& s, double* v) {
 }
 
 enum Column { kRange, kIncidence, kRemission, kLabel, kProbability, kX, kY, kZ, kStamp, kCount };
-const char* const kColumnNames[kCount] = {"range", "incidence", "remission", "label",
-                                          "probability", "x", "y", "z", "stamp"};
+const char* const kColumnNames[kCount] = {"range", "incidence", "remission", "label", "probability",
+                                          "x",     "y",         "z",         "stamp"};
 
 }  // namespace
 
@@ -190,9 +190,9 @@ bool writeTrainingSetCsv(const std::string& path, const std::vector<TrainingSamp
       return false;
     }
     // %.9g round-trips float, %.17g round-trips double.
-    int n = std::snprintf(buf, sizeof(buf), "%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.17g\n",
-                          s.range, s.incidence, s.remission, s.label, s.probability, s.x, s.y,
-                          s.z, s.stamp);
+    int n =
+        std::snprintf(buf, sizeof(buf), "%.9g,%.9g,%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.17g\n", s.range,
+                      s.incidence, s.remission, s.label, s.probability, s.x, s.y, s.z, s.stamp);
     if (n <= 0 || n >= static_cast<int>(sizeof(buf))) {
       setErr(err, "cannot format training sample");
       return false;

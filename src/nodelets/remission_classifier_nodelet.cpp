@@ -4,13 +4,13 @@
 // without publishing. The work is in the ROS-free RemissionClassifier.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include <boost/make_shared.hpp>
 #include <memory>
 #include <mutex>
+#include <pluginlib/class_list_macros.hpp>
 #include <string>
 #include <vector>
 
@@ -57,19 +57,19 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
         auto it = md.find(k);
         return it == md.end() ? std::string("?") : it->second;
       };
-      NODELET_INFO("RemissionClassifier: model %s (sensor %s, mounting %s, %zu support vectors, "
-                   "CV accuracy %.4f), %s, max_range %.2f m",
-                   model_.c_str(), get("sensor").c_str(), get("mounting").c_str(),
-                   classifier_->svm()->supportVectors(), classifier_->svm()->cvAccuracy(),
-                   c.use_lut ? "lookup table" : "exact libsvm", c.max_range);
+      NODELET_INFO(
+          "RemissionClassifier: model %s (sensor %s, mounting %s, %zu support vectors, "
+          "CV accuracy %.4f), %s, max_range %.2f m",
+          model_.c_str(), get("sensor").c_str(), get("mounting").c_str(),
+          classifier_->svm()->supportVectors(), classifier_->svm()->cvAccuracy(),
+          c.use_lut ? "lookup table" : "exact libsvm", c.max_range);
     }
 
     diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     diag_->setHardwareID("none");
     diag_->add("remission_classifier", this, &RemissionClassifierNodelet::diagnose);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) {
-      diag_->update();
-    });
+    diag_timer_ =
+        nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
     auto connect = [this](const ros::SingleSubscriberPublisher&) { updateSubscription(); };
     pub_ = nh.advertise<sensor_msgs::PointCloud2>("classified", 2, connect, connect);
     updateSubscription();
@@ -112,13 +112,13 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!model_error_.empty()) {
-      stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no model: %s",
-                    model_error_.c_str());
+      stat.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR, "no model: %s", model_error_.c_str());
     } else if (!config_error_.empty()) {
-      stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN, "invalid parameters (%s), defaults used",
-                    config_error_.c_str());
+      stat.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                    "invalid parameters (%s), defaults used", config_error_.c_str());
     } else if (rejected_ > last_rejected_) {
-      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "malformed sweeps since the last report");
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "malformed sweeps since the last report");
     } else if (!sub_) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "idle (no subscriber to classified)");
     } else {

@@ -19,8 +19,7 @@ using namespace vegetation_nav;
 
 namespace {
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 }  // namespace
 
@@ -28,7 +27,7 @@ int main(int argc, char** argv) {
   std::string model;
   uint64_t seed = 1;
   std::size_t n_sweeps = 20;
-  bool prob_table = false;
+  bool logit_table = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -38,14 +37,18 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--model") model = next();
-    else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--sweeps") n_sweeps = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--probability-table") prob_table = true;
+    if (a == "--model")
+      model = next();
+    else if (a == "--seed")
+      seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--sweeps")
+      n_sweeps = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--logit-table")
+      logit_table = true;
     else {
       std::fprintf(stderr,
                    "usage: bench_remission [--model PREFIX] [--seed N] [--sweeps N] "
-                   "[--probability-table]\n");
+                   "[--logit-table]\n");
       return a == "-h" || a == "--help" ? 0 : 2;
     }
   }
@@ -56,14 +59,15 @@ int main(int argc, char** argv) {
   sc.scenario = "test";
   sc.seed = seed;
   sc.max_sweeps = n_sweeps;
-  if (!simulateSweeps(sc, [&](const Sweep& s, const std::vector<Material>&) { sweeps.push_back(s); },
-                      nullptr, &err)) {
+  if (!simulateSweeps(
+          sc, [&](const Sweep& s, const std::vector<Material>&) { sweeps.push_back(s); }, nullptr,
+          &err)) {
     std::fprintf(stderr, "bench_remission: %s\n", err.c_str());
     return 1;
   }
   // ---- the model ----
   RemissionClassifierConfig rc;
-  rc.lut_interpolate_logit = !prob_table;
+  rc.lut_interpolate_logit = logit_table;
   RemissionClassifier clf(rc);
   if (!model.empty()) {
     if (!clf.load(model, &err)) {
@@ -76,12 +80,13 @@ int main(int argc, char** argv) {
     tc.scenario = "training";
     tc.seed = seed + 100;
     SimSweepInfo info;
-    if (!simulateSweeps(tc,
-                        [&](const Sweep& s, const std::vector<Material>& truth) {
-                          collectLabelledPoints(s, truth, info.angle_min, info.angle_increment,
-                                                rc.max_range, &pts);
-                        },
-                        &info, &err)) {
+    if (!simulateSweeps(
+            tc,
+            [&](const Sweep& s, const std::vector<Material>& truth) {
+              collectLabelledPoints(s, truth, info.angle_min, info.angle_increment, rc.max_range,
+                                    &pts);
+            },
+            &info, &err)) {
       std::fprintf(stderr, "bench_remission: %s\n", err.c_str());
       return 1;
     }
@@ -166,9 +171,10 @@ int main(int argc, char** argv) {
   std::printf("sweeps: %zu\nsweep_points: %zu\nclassified_points: %zu\n", sweeps.size(), all_points,
               q.size());
   std::printf("support_vectors: %zu\n", clf.svm()->supportVectors());
-  std::printf("lut_table: %s\n", prob_table ? "probability" : "logit");
+  std::printf("lut_table: %s\n", logit_table ? "logit" : "probability");
   std::printf("lut_nodes: %dx%dx%d\nlut_bytes: %zu\nlut_build_s: %.3f\n", rc.lut_range_nodes,
-              rc.lut_incidence_nodes, rc.lut_remission_nodes, clf.lutBytes(), clf.lutBuildSeconds());
+              rc.lut_incidence_nodes, rc.lut_remission_nodes, clf.lutBytes(),
+              clf.lutBuildSeconds());
   std::printf("lut_cell_range_m: %.4f\nlut_cell_incidence_rad: %.4f\nlut_cell_remission: %.2f\n",
               (b.max[0] - b.min[0]) / (rc.lut_range_nodes - 1),
               (b.max[1] - b.min[1]) / (rc.lut_incidence_nodes - 1),

@@ -31,8 +31,10 @@ void usage() {
                "         [--max-range M] [--search-samples N] [--train-samples N] [--threads N]\n"
                "         [--coarse] [--save PREFIX] [--write-training-set FILE.csv]\n"
                "         [--write-test-set FILE.csv] [--collect-only] [--model PREFIX] [--quiet]\n"
+               "         [--write-errors FILE.csv] [--exclude LIST] [--skip-baselines]\n"
                "  --model PREFIX      evaluate this model instead of training one\n"
                "  --write-errors F    misclassified test points (with true material) as CSV\n"
+               "  --skip-baselines    only the remission SVM (the baselines take minutes)\n"
                "  --seed N            test world (scenario 'test'), default 1\n"
                "  --train-seeds LIST  training worlds (scenario 'training'), default N+100,N+101\n"
                "  --duration S        simulate only S seconds per world (0 = whole path)\n"
@@ -45,8 +47,10 @@ void usage() {
 struct Confusion {
   uint64_t tp = 0, fp = 0, fn = 0, tn = 0;
   void add(int truth, int pred) {
-    if (pred == 1) (truth == 1 ? tp : fp)++;
-    else (truth == 1 ? fn : tn)++;
+    if (pred == 1)
+      (truth == 1 ? tp : fp)++;
+    else
+      (truth == 1 ? fn : tn)++;
   }
   uint64_t n() const { return tp + fp + fn + tn; }
   double accuracy() const { return n() ? double(tp + tn) / n() : 0.0; }
@@ -55,8 +59,7 @@ struct Confusion {
 };
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 bool collect(const std::string& scenario, uint64_t seed, double duration, double max_range,
@@ -97,7 +100,7 @@ int main(int argc, char** argv) {
   double duration = 0.0, max_range = 5.0;
   std::size_t search_samples = 3000, train_samples = 20000;
   int threads = 2;
-  bool coarse = false, quiet = false, collect_only = false;
+  bool coarse = false, quiet = false, collect_only = false, skip_baselines = false;
   std::string save_prefix, csv_out, test_csv_out, model_in, errors_out, exclude = "curb";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -108,25 +111,43 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
+    if (a == "--seed")
+      seed = std::strtoull(next().c_str(), nullptr, 10);
     else if (a == "--train-seeds") {
       std::stringstream ss(next());
       std::string tok;
-      while (std::getline(ss, tok, ',')) train_seeds.push_back(std::strtoull(tok.c_str(), nullptr, 10));
-    } else if (a == "--duration") duration = std::atof(next().c_str());
-    else if (a == "--max-range") max_range = std::atof(next().c_str());
-    else if (a == "--search-samples") search_samples = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--train-samples") train_samples = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--threads") threads = std::atoi(next().c_str());
-    else if (a == "--coarse") coarse = true;
-    else if (a == "--quiet") quiet = true;
-    else if (a == "--collect-only") collect_only = true;
-    else if (a == "--save") save_prefix = next();
-    else if (a == "--model") model_in = next();
-    else if (a == "--write-errors") errors_out = next();
-    else if (a == "--exclude") exclude = next();
-    else if (a == "--write-training-set") csv_out = next();
-    else if (a == "--write-test-set") test_csv_out = next();
+      while (std::getline(ss, tok, ','))
+        train_seeds.push_back(std::strtoull(tok.c_str(), nullptr, 10));
+    } else if (a == "--duration")
+      duration = std::atof(next().c_str());
+    else if (a == "--max-range")
+      max_range = std::atof(next().c_str());
+    else if (a == "--search-samples")
+      search_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--train-samples")
+      train_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--threads")
+      threads = std::atoi(next().c_str());
+    else if (a == "--coarse")
+      coarse = true;
+    else if (a == "--quiet")
+      quiet = true;
+    else if (a == "--skip-baselines")
+      skip_baselines = true;
+    else if (a == "--collect-only")
+      collect_only = true;
+    else if (a == "--save")
+      save_prefix = next();
+    else if (a == "--model")
+      model_in = next();
+    else if (a == "--write-errors")
+      errors_out = next();
+    else if (a == "--exclude")
+      exclude = next();
+    else if (a == "--write-training-set")
+      csv_out = next();
+    else if (a == "--write-test-set")
+      test_csv_out = next();
     else if (a == "-h" || a == "--help") {
       usage();
       return 0;
@@ -155,7 +176,8 @@ int main(int argc, char** argv) {
           found = true;
         }
       if (!found) {
-        std::fprintf(stderr, "evaluate_remission: unknown material '%s' in --exclude\n", tok.c_str());
+        std::fprintf(stderr, "evaluate_remission: unknown material '%s' in --exclude\n",
+                     tok.c_str());
         return 2;
       }
     }
@@ -174,7 +196,8 @@ int main(int argc, char** argv) {
                    static_cast<unsigned long long>(s), err.c_str());
       return 1;
     }
-    std::fprintf(stderr, "training world seed %llu: %llu sweeps (%llu misaligned), %zu points so far\n",
+    std::fprintf(stderr,
+                 "training world seed %llu: %llu sweeps (%llu misaligned), %zu points so far\n",
                  static_cast<unsigned long long>(s), static_cast<unsigned long long>(info.sweeps),
                  static_cast<unsigned long long>(info.sweeps_misaligned), train.size());
   }
@@ -218,7 +241,6 @@ int main(int argc, char** argv) {
   }
 
   if (collect_only) return 0;
-  const bool skip_baselines = std::getenv("EVAL_REMISSION_SKIP_BASELINES") != nullptr;
 
   // ---- remission SVM ----
   SvmTrainConfig tc;
@@ -229,19 +251,20 @@ int main(int argc, char** argv) {
   if (coarse) tc.log2_step = 2;
   auto progress = [&](const SvmGridPoint& g, std::size_t done, std::size_t total) {
     if (!quiet)
-      std::fprintf(stderr, "grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.4f\n", done,
-                   total, g.log2_l, g.log2_c, g.cv_accuracy);
+      std::fprintf(stderr, "grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.4f\n", done, total,
+                   g.log2_l, g.log2_c, g.cv_accuracy);
   };
-  std::shared_ptr<const SvmClassifier> svm(
-      model_in.empty() ? SvmClassifier::train(X, y, tc, progress, &err)
-                       : SvmClassifier::load(model_in, &err));
+  std::shared_ptr<const SvmClassifier> svm(model_in.empty()
+                                               ? SvmClassifier::train(X, y, tc, progress, &err)
+                                               : SvmClassifier::load(model_in, &err));
   if (!svm) {
     std::fprintf(stderr, "evaluate_remission: training failed: %s\n", err.c_str());
     return 1;
   }
   const double t_train = now();
   if (!save_prefix.empty() &&
-      !svm->save(save_prefix, RemissionClassifier::modelMetadata(sensor, platform, max_range), &err)) {
+      !svm->save(save_prefix, RemissionClassifier::modelMetadata(sensor, platform, max_range),
+                 &err)) {
     std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
     return 1;
   }
@@ -308,7 +331,9 @@ int main(int argc, char** argv) {
     }
   SvmTrainConfig rtc = tc;
   rtc.log2_step = 2;  // the baseline gets the coarse grid (its grid is not given in the paper)
-  rtc.max_train_samples = std::min<std::size_t>(train_samples, 10000);
+  // Roughness classes overlap heavily, which makes libsvm slow: smaller sets for the baseline.
+  rtc.max_search_samples = std::min<std::size_t>(search_samples, 1500);
+  rtc.max_train_samples = std::min<std::size_t>(train_samples, 5000);
   std::unique_ptr<SvmClassifier> rough(SvmClassifier::train(Xr, yr, rtc, nullptr, &err));
   if (!rough) {
     std::fprintf(stderr, "evaluate_remission: range-difference SVM: %s\n", err.c_str());
@@ -333,10 +358,12 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(n_excluded_train),
               static_cast<unsigned long long>(n_excluded_test));
   std::printf("train_points: %zu\n", train.size());
-  std::printf("train_vegetation: %zu\n", static_cast<std::size_t>(std::count(y.begin(), y.end(), 1)));
+  std::printf("train_vegetation: %zu\n",
+              static_cast<std::size_t>(std::count(y.begin(), y.end(), 1)));
   std::printf("test_points: %zu\n", test.size());
-  std::printf("sweeps_misaligned: %llu\n",
-              static_cast<unsigned long long>(info.sweeps_misaligned + test_info.sweeps_misaligned));
+  std::printf(
+      "sweeps_misaligned: %llu\n",
+      static_cast<unsigned long long>(info.sweeps_misaligned + test_info.sweeps_misaligned));
   std::printf("svm_log2_l: %g\nsvm_log2_c: %g\nsvm_cv_accuracy: %.6f\n", svm->log2L(), svm->log2C(),
               svm->cvAccuracy());
   std::printf("svm_support_vectors: %zu\nsvm_training_samples: %zu\n", svm->supportVectors(),
@@ -358,11 +385,10 @@ int main(int argc, char** argv) {
   std::printf("remission_accuracy: %.6f\n", lut.accuracy());
   for (std::size_t m = 0; m < mat_n.size(); ++m)
     if (mat_n[m])
-      std::printf("remission_errors_%s: %llu\nremission_points_%s: %llu\n",
-                  sim::materialName(static_cast<Material>(m)),
-                  static_cast<unsigned long long>(mat_err[m]),
-                  sim::materialName(static_cast<Material>(m)),
-                  static_cast<unsigned long long>(mat_n[m]));
+      std::printf(
+          "remission_errors_%s: %llu\nremission_points_%s: %llu\n",
+          sim::materialName(static_cast<Material>(m)), static_cast<unsigned long long>(mat_err[m]),
+          sim::materialName(static_cast<Material>(m)), static_cast<unsigned long long>(mat_n[m]));
   for (std::size_t r = 0; r < range_n.size(); ++r)
     if (range_n[r])
       std::printf("remission_error_rate_range_%02d_%02ddm: %.6f\n", static_cast<int>(r * 5),
@@ -374,7 +400,8 @@ int main(int argc, char** argv) {
   std::printf("range_difference_points: %llu\n", static_cast<unsigned long long>(rd.n()));
   std::printf("range_difference_accuracy: %.6f\n", rd.accuracy());
   std::printf("range_difference_cv_accuracy: %.6f\n", rough->cvAccuracy());
-  std::printf("time_simulate_s: %.1f\ntime_train_s: %.1f\ntime_evaluate_s: %.1f\ntime_baselines_s: %.1f\n",
-              t_sim - t0, t_train - t_sim, t_eval - t_train, t_end - t_eval);
+  std::printf(
+      "time_simulate_s: %.1f\ntime_train_s: %.1f\ntime_evaluate_s: %.1f\ntime_baselines_s: %.1f\n",
+      t_sim - t0, t_train - t_sim, t_eval - t_train, t_end - t_eval);
   return 0;
 }

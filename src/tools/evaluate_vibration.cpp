@@ -19,16 +19,22 @@ namespace {
 void usage() {
   std::cerr << "usage: evaluate_vibration --seed N [--train-seeds a,b] [--scenario vibration]\n"
                "                          [--config config/vibration_paper.yaml]\n"
-               "                          [--grid-step 2] [--grid L0,L1,C0,C1] [--threads 2]\n"
-               "  The default grid is the paper's range at step 2 (--grid-step 1 = every point).\n";
+               "                          [--grid-step 1] [--grid L0,L1,C0,C1] [--threads 2]\n"
+               "  Default grid -4,3,-3,11 (log2 l, log2 C), step 1; --grid -15,3,-5,15 = paper.\n";
 }
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenario = "vibration", config = "config/vibration_paper.yaml", train_arg;
   long long seed = -1;
+  // Default grid: the part of the paper's grid that matters on [0, 1]-scaled 34-d features
+  // (log2 l in [-4, 3], log2 C in [-3, 11], every point): the far corners (l = 2^-15, large
+  // C) only memorize and take tens of minutes on 2 cores. --grid -15,3,-5,15 = the paper's.
   SvmTrainConfig svm;
-  svm.log2_step = 2;
+  svm.log2_l_min = -4;
+  svm.log2_l_max = 3;
+  svm.log2_c_min = -3;
+  svm.log2_c_max = 11;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {

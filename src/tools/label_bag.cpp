@@ -58,6 +58,9 @@ class ProgressBar {
   void update(double done, double total) {
     const auto now = std::chrono::steady_clock::now();
     if (total <= 0 || (now - last_ < std::chrono::milliseconds(250) && done < total)) return;
+    const int permille = int(1000.0 * std::min(1.0, done / total));
+    if (permille == last_permille_) return;
+    last_permille_ = permille;
     last_ = now;
     const int width = 40, fill = int(width * std::min(1.0, done / total));
     std::fprintf(stderr, "\r[%s%s] %5.1f%%", std::string(std::size_t(fill), '#').c_str(),
@@ -69,6 +72,7 @@ class ProgressBar {
 
  private:
   std::chrono::steady_clock::time_point last_{};
+  int last_permille_ = -1;
 };
 
 // Simulator mode: SimSink that feeds assembler + labeller and keeps the beam truth.
@@ -361,6 +365,20 @@ int main(int argc, char** argv) {
       const std::string topic = mi.getTopic();
       if (topic == "/tf" || topic == "/tf_static") {
         auto m = mi.instantiate<tf2_msgs::TFMessage>();
+        if (!m && mi.getDataType().empty()) {
+          // An untyped connection (custom connection header without type/md5): the bytes are
+          // still a TFMessage; deserialize them directly rather than lose the static tree.
+          try {
+            std::vector<uint8_t> buf(mi.size());
+            ros::serialization::OStream os(buf.data(), uint32_t(buf.size()));
+            mi.write(os);
+            auto raw = boost::make_shared<tf2_msgs::TFMessage>();
+            ros::serialization::IStream is(buf.data(), uint32_t(buf.size()));
+            ros::serialization::deserialize(is, *raw);
+            m = raw;
+          } catch (const std::exception&) {
+          }
+        }
         if (m)
           for (const auto& t : m->transforms) tf.setTransform(t, "bag", topic == "/tf_static");
       } else if (matches(topic, joint_topic)) {

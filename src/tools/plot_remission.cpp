@@ -32,12 +32,18 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--model") model = next();
-    else if (a == "--output") output = next();
-    else if (a == "--input") input = next();
-    else if (a == "--seed") seed = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--max-points") max_points = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--incidences") incidences = next();
+    if (a == "--model")
+      model = next();
+    else if (a == "--output")
+      output = next();
+    else if (a == "--input")
+      input = next();
+    else if (a == "--seed")
+      seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--max-points")
+      max_points = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--incidences")
+      incidences = next();
     else {
       std::fprintf(stderr,
                    "usage: plot_remission --model PREFIX [--output FIG.png] [--input SET.csv | "
@@ -70,12 +76,12 @@ int main(int argc, char** argv) {
     sc.seed = seed;
     SimSweepInfo info;
     std::vector<LabelledPoint> lp;
-    if (!simulateSweeps(sc,
-                        [&](const Sweep& s, const std::vector<Material>& t) {
-                          collectLabelledPoints(s, t, info.angle_min, info.angle_increment,
-                                                rc.max_range, &lp);
-                        },
-                        &info, &err)) {
+    if (!simulateSweeps(
+            sc,
+            [&](const Sweep& s, const std::vector<Material>& t) {
+              collectLabelledPoints(s, t, info.angle_min, info.angle_increment, rc.max_range, &lp);
+            },
+            &info, &err)) {
       std::fprintf(stderr, "plot_remission: %s\n", err.c_str());
       return 1;
     }
@@ -145,7 +151,8 @@ int main(int argc, char** argv) {
        << "set output '" << output << "'\n"
        << "set title 'Remission vs range (" << n_street << " street, " << n_veg
        << " vegetation points), learned boundary'\n"
-       << "set xlabel 'range [m]'\nset ylabel 'raw remission'\nset key outside bottom center horizontal\n"
+       << "set xlabel 'range [m]'\nset ylabel 'raw remission'\nset key outside bottom center "
+          "horizontal\n"
        << "set xrange [0:" << rc.max_range << "]\n"
        << "plot '" << dir << "/street.dat' with dots lc rgb '#3060d0' title 'street', '" << dir
        << "/vegetation.dat' with dots lc rgb '#20a020' title 'vegetation'" << plot_cmd << "\n";
@@ -153,7 +160,8 @@ int main(int argc, char** argv) {
   const std::string cmd = "gnuplot '" + script + "'";
   const int rc_plot = std::system(cmd.c_str());
   if (rc_plot != 0) {
-    std::fprintf(stderr, "plot_remission: '%s' failed (is gnuplot installed? scripts/install-deps)\n",
+    std::fprintf(stderr,
+                 "plot_remission: '%s' failed (is gnuplot installed? scripts/install-deps)\n",
                  cmd.c_str());
     return 1;
   }

@@ -16,18 +16,19 @@ using namespace vegetation_nav;
 
 namespace {
 void usage() {
-  std::fprintf(stderr,
-               "usage: train_remission --input SET.csv --output PREFIX [--sensor NAME]\n"
-               "         [--mounting NAME] [--max-range M] [--min-probability P] [--threads N]\n"
-               "         [--search-samples N] [--train-samples N] [--seed N] [--coarse]\n"
-               "         [--log2-l MIN:MAX] [--log2-c MIN:MAX]\n"
-               "  SET.csv: header naming at least range,incidence,remission,label (1 = vegetation)\n"
-               "  --max-range M        train only on points closer than M m (default 5.0)\n"
-               "  --min-probability P  skip samples whose labeller confidence is below P (0)\n"
-               "  --search-samples N   stratified subsample for the grid search (3000, 0 = all)\n"
-               "  --train-samples N    stratified subsample for the final model (20000, 0 = all)\n"
-               "  --coarse             log2 step 2 instead of the paper's full grid\n"
-               "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n");
+  std::fprintf(
+      stderr,
+      "usage: train_remission --input SET.csv --output PREFIX [--sensor NAME]\n"
+      "         [--mounting NAME] [--max-range M] [--min-probability P] [--threads N]\n"
+      "         [--search-samples N] [--train-samples N] [--seed N] [--coarse]\n"
+      "         [--log2-l MIN:MAX] [--log2-c MIN:MAX]\n"
+      "  SET.csv: header naming at least range,incidence,remission,label (1 = vegetation)\n"
+      "  --max-range M        train only on points closer than M m (default 5.0)\n"
+      "  --min-probability P  skip samples whose labeller confidence is below P (0)\n"
+      "  --search-samples N   stratified subsample for the grid search (3000, 0 = all)\n"
+      "  --train-samples N    stratified subsample for the final model (20000, 0 = all)\n"
+      "  --coarse             log2 step 2 instead of the paper's full grid\n"
+      "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n");
 }
 }  // namespace
 
@@ -45,17 +46,28 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--input") input = next();
-    else if (a == "--output") output = next();
-    else if (a == "--sensor") sensor = next();
-    else if (a == "--mounting") mounting = next();
-    else if (a == "--max-range") max_range = std::atof(next().c_str());
-    else if (a == "--min-probability") min_probability = std::atof(next().c_str());
-    else if (a == "--threads") tc.threads = std::atoi(next().c_str());
-    else if (a == "--search-samples") tc.max_search_samples = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--train-samples") tc.max_train_samples = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--seed") tc.seed = std::strtoull(next().c_str(), nullptr, 10);
-    else if (a == "--coarse") tc.log2_step = 2;
+    if (a == "--input")
+      input = next();
+    else if (a == "--output")
+      output = next();
+    else if (a == "--sensor")
+      sensor = next();
+    else if (a == "--mounting")
+      mounting = next();
+    else if (a == "--max-range")
+      max_range = std::atof(next().c_str());
+    else if (a == "--min-probability")
+      min_probability = std::atof(next().c_str());
+    else if (a == "--threads")
+      tc.threads = std::atoi(next().c_str());
+    else if (a == "--search-samples")
+      tc.max_search_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--train-samples")
+      tc.max_train_samples = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--seed")
+      tc.seed = std::strtoull(next().c_str(), nullptr, 10);
+    else if (a == "--coarse")
+      tc.log2_step = 2;
     else if (a == "--log2-l" || a == "--log2-c") {
       const std::string v = next();
       int lo = 0, hi = 0;
@@ -65,8 +77,7 @@ int main(int argc, char** argv) {
       }
       (a == "--log2-l" ? tc.log2_l_min : tc.log2_c_min) = lo;
       (a == "--log2-l" ? tc.log2_l_max : tc.log2_c_max) = hi;
-    }
-    else if (a == "-h" || a == "--help") {
+    } else if (a == "-h" || a == "--help") {
       usage();
       return 0;
     } else {

@@ -271,7 +271,7 @@ TEST_F(SvmFile, LoaderRejectsMalformedFiles) {
   EXPECT_FALSE(loads(model_, replace(meta_, "version: 1", "version: 99")));
   EXPECT_FALSE(loads(model_, replace(meta_, "dims: 2", "dims: 3")));
   EXPECT_FALSE(loads(model_, replace(meta_, "log2_l: ", "log2_l: 1")));  // gamma mismatch
-  EXPECT_FALSE(loads(model_, meta_ + "sensor: again\n"));                 // duplicate key
+  EXPECT_FALSE(loads(model_, meta_ + "sensor: again\n"));                // duplicate key
   EXPECT_FALSE(loads(model_, meta_ + "garbage line\n"));
   std::string err;
   EXPECT_FALSE(SvmClassifier::load("/nonexistent/model", &err));

@@ -53,7 +53,9 @@ TEST(TrainingSet, RoundTripIsExact) {
 
 TEST(TrainingSet, AnyColumnOrderAndOptionalColumns) {
   const std::string p = tmpPath("order");
-  writeText(p, "# from another robot\nlabel, remission ,extra,incidence,range\n1,200,x,0.5,3.0\n\n0,80,y,0.1,1.5\n");
+  writeText(p,
+            "# from another robot\nlabel, remission "
+            ",extra,incidence,range\n1,200,x,0.5,3.0\n\n0,80,y,0.1,1.5\n");
   std::vector<TrainingSample> out;
   std::string err;
   ASSERT_TRUE(readTrainingSetCsv(p, &out, &err)) << err;

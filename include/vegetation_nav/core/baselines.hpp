@@ -12,13 +12,12 @@ namespace vegetation_nav {
 
 /// Baseline 1: vegetation iff remission is on the learnt side of one threshold.
 struct RemissionThreshold {
-  double threshold = 0.0;         ///< raw remission units
-  bool vegetation_above = true;   ///< which side is vegetation
+  double threshold = 0.0;        ///< raw remission units
+  bool vegetation_above = true;  ///< which side is vegetation
   double training_accuracy = 0.0;
   /// Picks the threshold (midpoint between sorted neighbours) and side with the best
   /// training accuracy. False on empty input, non-finite values or labels other than 0/1.
-  bool fit(const std::vector<double>& remission, const std::vector<int>& label,
-           std::string* err);
+  bool fit(const std::vector<double>& remission, const std::vector<int>& label, std::string* err);
   int predict(double remission) const {
     return (remission > threshold) == vegetation_above ? 1 : 0;
   }

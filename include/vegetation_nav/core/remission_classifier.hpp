@@ -23,10 +23,10 @@ struct RemissionClassifierConfig {
   int lut_range_nodes = 64;
   int lut_incidence_nodes = 32;
   int lut_remission_nodes = 256;
-  /// true: the table holds the calibrated logit -(A f + B) and p = sigmoid(interpolated logit);
-  /// false: the table holds p itself. The logit is smooth where p saturates, so interpolating
-  /// it keeps the 0.5 crossing (the label) much closer to the exact SVM's.
-  bool lut_interpolate_logit = true;
+  /// false (default): the table holds P itself (trilinear interpolation of the Platt
+  /// probability, no exp per point). true: it holds the calibrated logit -(A f + B) and
+  /// P = sigmoid(interpolated logit): smaller error where P saturates, about half the speed.
+  bool lut_interpolate_logit = false;
   int lut_threads = 2;  ///< threads used to build the table at load
   bool validate(std::string* why) const;
 };
@@ -36,8 +36,7 @@ struct RemissionFeatureBox {
   double min[3] = {0, 0, 0};
   double max[3] = {0, 0, 0};
   bool contains(double r, double i, double m) const {
-    return r >= min[0] && r <= max[0] && i >= min[1] && i <= max[1] && m >= min[2] &&
-           m <= max[2];
+    return r >= min[0] && r <= max[0] && i >= min[1] && i <= max[1] && m >= min[2] && m <= max[2];
   }
 };
 
@@ -100,9 +99,11 @@ class RemissionClassifier {
   RemissionClassifierConfig config_;
   std::shared_ptr<const SvmClassifier> svm_;
   std::map<std::string, std::string> metadata_;
-  RemissionFeatureBox box_;      ///< trained box, range clipped to max_range
+  RemissionFeatureBox box_;  ///< trained box, range clipped to max_range
   double lut_lo_[3] = {0, 0, 0};
   double lut_inv_step_[3] = {0, 0, 0};
+  float lut_lo_f_[3] = {0, 0, 0};
+  float lut_inv_step_f_[3] = {0, 0, 0};
   int lut_n_[3] = {0, 0, 0};
   std::vector<float> lut_;  ///< [ir][ii][im], remission fastest
   double lut_build_s_ = 0.0;

@@ -17,8 +17,8 @@ namespace vegetation_nav {
 struct SimSweepConfig {
   std::string scenario = "training";
   uint64_t seed = 1;
-  double duration = 0.0;  ///< [s] 0 = the whole scenario
-  std::size_t max_sweeps = 0;  ///< stop handing out sweeps after this many (0 = all)
+  double duration = 0.0;           ///< [s] 0 = the whole scenario
+  std::size_t max_sweeps = 0;      ///< stop handing out sweeps after this many (0 = all)
   SweepAssemblerConfig assembler;  ///< mode follows the platform's tilt mode
 };
 
@@ -40,7 +40,7 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
 /// A labelled point for evaluation: label 1 = vegetation, 0 = street.
 struct LabelledPoint {
   float range, incidence, remission;
-  float roughness;       ///< range-difference baseline feature (valid if roughness_valid)
+  float roughness;  ///< range-difference baseline feature (valid if roughness_valid)
   bool roughness_valid;
   int label;
   Material material;  ///< ground truth (for error breakdowns)
@@ -48,8 +48,8 @@ struct LabelledPoint {
 
 /// Points of a sweep that are valid, within max_range, have finite incidence and remission
 /// and truly hit vegetation (isVegetation) or street (isStreet); other materials are skipped.
-void collectLabelledPoints(const Sweep& sweep, const std::vector<Material>& truth,
-                           double angle_min, double angle_increment, double max_range,
+void collectLabelledPoints(const Sweep& sweep, const std::vector<Material>& truth, double angle_min,
+                           double angle_increment, double max_range,
                            std::vector<LabelledPoint>* out);
 
 }  // namespace vegetation_nav

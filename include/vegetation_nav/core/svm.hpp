@@ -16,13 +16,13 @@ namespace vegetation_nav {
 /// log2 C in [-5, 15]; l is the RBF length scale in *scaled* feature units ([0, 1] per feature).
 struct SvmTrainConfig {
   int log2_l_min = -15, log2_l_max = 3, log2_c_min = -5, log2_c_max = 15, log2_step = 1;
-  int folds = 5;                         ///< cross-validation folds (>= 2)
-  int threads = 2;                       ///< worker threads over grid points (>= 1)
-  std::size_t max_search_samples = 3000; ///< stratified subsample for the search (0 = all)
-  std::size_t max_train_samples = 0;     ///< stratified subsample for the final model (0 = all)
-  std::uint64_t seed = 1;                ///< fold assignment and subsampling
-  double cache_mb = 200;                 ///< libsvm kernel cache per training run [MB]
-  double eps = 1e-3;                     ///< libsvm stopping tolerance
+  int folds = 5;                          ///< cross-validation folds (>= 2)
+  int threads = 2;                        ///< worker threads over grid points (>= 1)
+  std::size_t max_search_samples = 3000;  ///< stratified subsample for the search (0 = all)
+  std::size_t max_train_samples = 0;      ///< stratified subsample for the final model (0 = all)
+  std::uint64_t seed = 1;                 ///< fold assignment and subsampling
+  double cache_mb = 200;                  ///< libsvm kernel cache per training run [MB]
+  double eps = 1e-3;                      ///< libsvm stopping tolerance
   /// Label rule. false (default): label = P(y=1|x) >= 0.5, so label and probability never
   /// disagree (Platt's B shifts the threshold slightly off f = 0). true: Platt B is fixed to 0,
   /// so f > 0 and p > 0.5 coincide.
@@ -93,7 +93,7 @@ class SvmClassifier {
   double log2C() const;
   double plattA() const;
   double plattB() const;
-  std::size_t trainingSamples() const;   ///< samples in the final model's training set
+  std::size_t trainingSamples() const;  ///< samples in the final model's training set
   std::size_t supportVectors() const;
   const FeatureScaling& scaling() const;
   /// Every grid point evaluated during train() (empty after load()).
@@ -108,8 +108,9 @@ class SvmClassifier {
             std::string* err) const;
   /// Validates everything (own parser: counts, indices, finiteness, model/meta consistency);
   /// never crashes on malformed input. metadata receives every meta key (own and caller's).
-  static std::unique_ptr<SvmClassifier> load(const std::string& prefix, std::string* err,
-                                             std::map<std::string, std::string>* metadata = nullptr);
+  static std::unique_ptr<SvmClassifier> load(
+      const std::string& prefix, std::string* err,
+      std::map<std::string, std::string>* metadata = nullptr);
   /// load() from in-memory texts (used by load() and by the fuzz target).
   static std::unique_ptr<SvmClassifier> loadFromStrings(
       const std::string& model_text, const std::string& meta_text, std::string* err,

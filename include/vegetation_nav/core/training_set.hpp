@@ -10,11 +10,11 @@
 namespace vegetation_nav {
 
 struct TrainingSample {
-  float range = 0.0f;        ///< [m]
-  float incidence = 0.0f;    ///< [rad]
-  float remission = 0.0f;    ///< raw scanner remission
-  int label = 0;             ///< 1 = vegetation, 0 = street
-  float probability = 1.0f;  ///< labeller's confidence in `label` (1 when unknown)
+  float range = 0.0f;                  ///< [m]
+  float incidence = 0.0f;              ///< [rad]
+  float remission = 0.0f;              ///< raw scanner remission
+  int label = 0;                       ///< 1 = vegetation, 0 = street
+  float probability = 1.0f;            ///< labeller's confidence in `label` (1 when unknown)
   float x = 0.0f, y = 0.0f, z = 0.0f;  ///< [m] fixed frame (0 when unknown)
   double stamp = 0.0;                  ///< [s] (0 when unknown)
 };
