@@ -74,7 +74,18 @@ foreach(src ${VEGNAV_TOOL_SOURCES})
   set_target_properties(${tool} PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   install(TARGETS ${tool} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  list(APPEND VEGNAV_TOOLS ${tool})
+  list(APPEND VEGNAV_TOOL_LINKS
+    COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:${tool}> ${PROJECT_SOURCE_DIR}/bin/${tool})
 endforeach()
+# Stock rosrun skips every path under <package>/build/, which is where this repository's devel
+# space lives; links in <package>/bin/ (git-ignored) let `rosrun vegetation_nav <tool>` find
+# the tools. roslaunch and nodelet loading do not need them.
+add_custom_target(rosrun_links ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_SOURCE_DIR}/bin
+  ${VEGNAV_TOOL_LINKS}
+  VERBATIM)
+add_dependencies(rosrun_links ${VEGNAV_TOOLS})
 
 # ---------------------------------------------------------------------------------------
 # Fuzz targets (clang + libFuzzer only): every fuzz/fuzz_<name>.cpp.

@@ -1,0 +1,270 @@
+// Test node of pipeline_bag.test: the whole front end on a simulated bag.
+// Fixture (in a temp dir, with the package's own tools next to this executable): simulate a
+// nodding Pioneer on the training scenario (seed 11 to train, seed 12 to test, 30 s each),
+// a truth-labelled training set from seed 11 (process_bag --truth-training-set), a small
+// remission model (train_remission, one grid point). Then the RemissionClassifier nodelet is
+// loaded into the pipeline's manager, the seed-12 bag is played here (/clock, /tf,
+// /tf_static, /scan; /truth/material is kept by this node only) and the sweeps and the
+// classified clouds are checked against the bag and its truth.
+#include <gtest/gtest.h>
+#include <limits.h>
+#include <nodelet/NodeletLoad.h>
+#include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/JointState.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_msgs/TFMessage.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "vegetation_nav/core/material.hpp"
+#include "vegetation_nav/core/sweep.hpp"
+#include "vegetation_nav/ros/sweep_conversions.hpp"
+
+using namespace vegetation_nav;
+
+namespace {
+
+std::mutex g_mutex;
+std::vector<sensor_msgs::PointCloud2::ConstPtr> g_sweeps, g_classified;
+std::string g_bin, g_tmp;
+
+int run(const std::string& cmd) {
+  const std::string full = cmd + " > " + g_tmp + "/log.txt 2>&1";
+  const int rc = std::system(full.c_str());
+  if (rc != 0) {
+    std::string log;
+    if (FILE* f = std::fopen((g_tmp + "/log.txt").c_str(), "r")) {
+      char buf[4096];
+      size_t n;
+      while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) log.append(buf, n);
+      std::fclose(f);
+    }
+    ADD_FAILURE() << "command failed (" << rc << "): " << cmd << "\n" << log;
+  }
+  return rc;
+}
+
+void onSweep(const sensor_msgs::PointCloud2::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_sweeps.push_back(m);
+}
+void onClassified(const sensor_msgs::PointCloud2::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_classified.push_back(m);
+}
+
+struct TruthScan {
+  std::vector<uint8_t> material;
+  std::vector<float> range;
+};
+
+class PipelineBag : public ::testing::Test {
+ protected:
+  static void SetUpTestCase() {
+    char exe[PATH_MAX] = {0};
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    ASSERT_GT(n, 0);
+    g_bin = std::string(exe, size_t(n));
+    g_bin = g_bin.substr(0, g_bin.rfind('/'));
+    char tmpl[] = "/tmp/vegnav_pipeline_XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    g_tmp = tmpl;
+  }
+  static void TearDownTestCase() {
+    if (!g_tmp.empty() && std::getenv("VEGNAV_KEEP_TEST_DIR") == nullptr)
+      (void)std::system(("rm -rf " + g_tmp).c_str());
+  }
+};
+
+TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
+  // --- fixture: bags and a model ---
+  ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 11 --duration 30 --quiet --output " +
+                g_tmp + "/train"),
+            0);
+  ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 12 --duration 30 --quiet --output " +
+                g_tmp + "/test"),
+            0);
+  ASSERT_EQ(run(g_bin + "/process_bag --quiet --bag " + g_tmp +
+                "/train/training.bag --truth-training-set " + g_tmp + "/train.csv"),
+            0);
+  ASSERT_EQ(run(g_bin + "/train_remission --input " + g_tmp + "/train.csv --output " + g_tmp +
+                "/model --search-samples 500 --train-samples 3000 --log2-l -5:-5 --log2-c 1:1"),
+            0);
+
+  ros::NodeHandle nh;
+  // --- load the classifier into the pipeline's manager (the model exists only now) ---
+  nh.setParam("/remission_classifier/model", g_tmp + "/model");
+  nh.setParam("/remission_classifier/lazy", true);
+  ros::ServiceClient load =
+      nh.serviceClient<nodelet::NodeletLoad>("/vegetation_nav_manager/load_nodelet");
+  ASSERT_TRUE(load.waitForExistence(ros::Duration(20.0)));
+  nodelet::NodeletLoad srv;
+  srv.request.name = "/remission_classifier";
+  srv.request.type = "vegetation_nav/RemissionClassifier";
+  ASSERT_TRUE(load.call(srv));
+  ASSERT_TRUE(srv.response.success);
+
+  ros::Subscriber s1 = nh.subscribe("/sweep", 50, onSweep);
+  ros::Subscriber s2 = nh.subscribe("/classified", 50, onClassified);
+  ros::Publisher clock = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+  ros::Publisher tf = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
+  ros::Publisher tf_static = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 10, true);
+  ros::Publisher scan = nh.advertise<sensor_msgs::LaserScan>("/scan", 1000);
+
+  // The stages subscribe lazily: wait until the chain is connected.
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(20.0);
+  while ((scan.getNumSubscribers() == 0 || tf.getNumSubscribers() == 0) &&
+         ros::WallTime::now() < give_up)
+    ros::WallDuration(0.05).sleep();
+  ASSERT_GT(scan.getNumSubscribers(), 0u) << "the SweepAssembler never subscribed to /scan";
+  ros::WallDuration(1.0).sleep();
+
+  // --- play the test bag (rate 3), keeping the truth and the tilt here ---
+  rosbag::Bag bag;
+  bag.open(g_tmp + "/test/training.bag", rosbag::bagmode::Read);
+  rosbag::View view(bag);
+  std::map<uint64_t, TruthScan> truth;
+  std::vector<uint64_t> scan_stamps;
+  std::vector<double> tilts;
+  const double rate = 3.0;
+  const ros::Time bag0 = view.getBeginTime();
+  const ros::WallTime wall0 = ros::WallTime::now();
+  for (const rosbag::MessageInstance& mi : view) {
+    const ros::WallTime due = wall0 + ros::WallDuration((mi.getTime() - bag0).toSec() / rate);
+    const ros::WallDuration wait = due - ros::WallTime::now();
+    if (wait > ros::WallDuration(0)) wait.sleep();
+    rosgraph_msgs::Clock c;
+    c.clock = mi.getTime();
+    clock.publish(c);
+    const std::string& t = mi.getTopic();
+    if (t == "/tf") {
+      if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) tf.publish(m);
+    } else if (t == "/tf_static") {
+      if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) tf_static.publish(m);
+    } else if (t == "/scan") {
+      if (auto m = mi.instantiate<sensor_msgs::LaserScan>()) {
+        scan.publish(m);
+        scan_stamps.push_back(m->header.stamp.toNSec());
+      }
+    } else if (t == "/truth/material") {
+      if (auto m = mi.instantiate<sensor_msgs::LaserScan>()) {
+        TruthScan& ts = truth[m->header.stamp.toNSec()];
+        for (float v : m->intensities) ts.material.push_back(uint8_t(v));
+        ts.range = m->ranges;
+      }
+    } else if (t == "/joint_states") {
+      if (auto m = mi.instantiate<sensor_msgs::JointState>())
+        for (size_t k = 0; k < m->name.size() && k < m->position.size(); ++k)
+          if (m->name[k] == "tilt_joint") tilts.push_back(m->position[k]);
+    }
+  }
+  ros::WallDuration(2.0).sleep();
+  std::lock_guard<std::mutex> l(g_mutex);
+
+  // Expected sweeps: one per tilt reversal of the recorded joint (hysteresis 0.01 rad).
+  int reversals = 0, dir = 0;
+  double extreme = tilts.empty() ? 0.0 : tilts.front();
+  for (double a : tilts) {
+    if (dir == 0) {
+      if (std::fabs(a - extreme) > 0.01) dir = a > extreme ? 1 : -1, extreme = a;
+    } else if (dir > 0) {
+      if (a > extreme)
+        extreme = a;
+      else if (a < extreme - 0.01)
+        ++reversals, dir = -1, extreme = a;
+    } else {
+      if (a < extreme)
+        extreme = a;
+      else if (a > extreme + 0.01)
+        ++reversals, dir = 1, extreme = a;
+    }
+  }
+  ASSERT_GE(reversals, 5) << "the bag does not nod";
+  EXPECT_GE(int(g_sweeps.size()), reversals - 2);
+  EXPECT_LE(int(g_sweeps.size()), reversals + 2);
+
+  const std::vector<std::string> fields = {"x",     "y",         "z",    "remission",
+                                           "range", "incidence", "beam", "scan"};
+  for (const auto& m : g_sweeps) {
+    ASSERT_GE(m->fields.size(), fields.size());
+    for (size_t i = 0; i < fields.size(); ++i) EXPECT_EQ(m->fields[i].name, fields[i]);
+    EXPECT_EQ(m->header.frame_id, "odom");
+    EXPECT_GT(m->height, 1u);
+    EXPECT_EQ(m->width, 181u);
+    Sweep sw;
+    std::string why;
+    ASSERT_TRUE(fromMsg(*m, &sw, &why)) << why;
+    size_t valid = 0;
+    for (const auto& p : sw.points) valid += p.valid();
+    EXPECT_GT(valid, sw.points.size() / 4);
+  }
+
+  // Classified clouds: p_vegetation present; labels vs. truth within 5 m (rows are the
+  // consecutive scans ending at the header stamp).
+  ASSERT_GE(int(g_classified.size()), reversals - 2);
+  std::map<uint64_t, size_t> index;
+  for (size_t i = 0; i < scan_stamps.size(); ++i) index[scan_stamps[i]] = i;
+  size_t judged = 0, agree = 0, range_checked = 0, range_ok = 0;
+  for (const auto& m : g_classified) {
+    Sweep sw;
+    std::vector<float> p;
+    std::string why;
+    ASSERT_TRUE(fromMsg(*m, &sw, &why)) << why;
+    ASSERT_TRUE(readFloatField(*m, "p_vegetation", &p, &why)) << why;
+    ASSERT_EQ(p.size(), sw.points.size());
+    auto it = index.find(m->header.stamp.toNSec());
+    ASSERT_NE(it, index.end()) << "classified stamp is not a scan stamp";
+    ASSERT_GE(it->second + 1, size_t(sw.scans));
+    const size_t first = it->second + 1 - sw.scans;
+    for (uint32_t r = 0; r < sw.scans; ++r) {
+      const TruthScan& ts = truth[scan_stamps[first + r]];
+      for (uint32_t b = 0; b < sw.beams && b < ts.material.size(); ++b) {
+        const SweepPoint& pt = sw.at(r, b);
+        const float pv = p[size_t(r) * sw.beams + b];
+        EXPECT_TRUE(pv >= 0.0f && pv <= 1.0f);
+        if (!pt.valid() || !(pt.range <= 5.0f)) continue;
+        if (std::isfinite(ts.range[b])) {
+          ++range_checked;
+          range_ok += std::fabs(ts.range[b] - pt.range) < 0.3f;
+        }
+        const Material mat = Material(ts.material[b]);
+        if (!isVegetation(mat) && !isStreet(mat)) continue;
+        if (pv == 0.5f) continue;  // no evidence (outside the trained box)
+        ++judged;
+        agree += (pv >= 0.5f) == isVegetation(mat);
+      }
+    }
+  }
+  ASSERT_GT(range_checked, 1000u);
+  EXPECT_GT(double(range_ok) / range_checked, 0.95) << "rows not aligned with the truth";
+  ASSERT_GT(judged, 1000u);
+  const double agreement = double(agree) / judged;
+  std::printf(
+      "pipeline_sweeps: %zu\npipeline_reversals: %d\npipeline_judged_points: %zu\n"
+      "pipeline_label_agreement: %.4f\n",
+      g_sweeps.size(), reversals, judged, agreement);
+  EXPECT_GT(agreement, 0.95);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "node_pipeline_bag");
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  ros::shutdown();
+  return rc;
+}
