@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/remission_classifier.hpp"
 #include "vegetation_nav/core/remission_dataset.hpp"
 #include "vegetation_nav/core/svm.hpp"
@@ -40,9 +41,9 @@ int main(int argc, char** argv) {
     if (a == "--model")
       model = next();
     else if (a == "--seed")
-      seed = std::strtoull(next().c_str(), nullptr, 10);
+      seed = vegetation_nav::tools::argUint(next());
     else if (a == "--sweeps")
-      n_sweeps = std::strtoull(next().c_str(), nullptr, 10);
+      n_sweeps = vegetation_nav::tools::argUint(next());
     else if (a == "--logit-table")
       logit_table = true;
     else {

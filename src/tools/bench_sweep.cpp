@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "sweep_tool_common.hpp"
+#include "tool_args.hpp"
 #include "vegetation_nav/core/sim/simulator.hpp"
 #include "vegetation_nav/core/sweep_assembler.hpp"
 #include "vegetation_nav/ros/conversions.hpp"
@@ -135,13 +136,13 @@ int main(int argc, char** argv) {
     else if (a == "--scenario")
       sim_config.scenario = next();
     else if (a == "--seed")
-      sim_config.seed = std::strtoull(next().c_str(), nullptr, 10);
+      sim_config.seed = vegetation_nav::tools::argUint(next());
     else if (a == "--duration")
-      sim_config.duration = std::atof(next().c_str());
+      sim_config.duration = vegetation_nav::tools::argDouble(next());
     else if (a == "--mode")
       mode = next();
     else if (a == "--min-time")
-      min_time = std::atof(next().c_str());
+      min_time = vegetation_nav::tools::argDouble(next());
     else if (a == "-h" || a == "--help") {
       usage();
       return 0;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/borealtc.hpp"
 #include "vegetation_nav/core/vibration_classifier.hpp"
 
@@ -140,14 +141,14 @@ int main(int argc, char** argv) {
     else if (a == "--no-paper") paper = false;
     else if (a == "--model") model = next();
     else if (a == "--select") select = next();
-    else if (a == "--grid-step") grid_step = std::atoi(next().c_str());
+    else if (a == "--grid-step") grid_step = vegetation_nav::tools::argInt(next());
     else if (a == "--grid") {
       const std::string g = next();
       if (std::sscanf(g.c_str(), "%d,%d,%d,%d", &grid[0], &grid[1], &grid[2], &grid[3]) != 4) {
         usage();
         return 2;
       }
-    } else if (a == "--threads") threads = std::atoi(next().c_str());
+    } else if (a == "--threads") threads = vegetation_nav::tools::argInt(next());
     else if (a == "--help" || a == "-h") {
       usage();
       return 0;

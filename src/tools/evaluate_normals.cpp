@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "sweep_tool_common.hpp"
+#include "tool_args.hpp"
 #include "vegetation_nav/core/normals.hpp"
 #include "vegetation_nav/core/sim/simulator.hpp"
 #include "vegetation_nav/core/sweep_assembler.hpp"
@@ -237,19 +238,19 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--seed")
-      sim_config.seed = std::strtoull(next().c_str(), nullptr, 10);
+      sim_config.seed = vegetation_nav::tools::argUint(next());
     else if (a == "--scenario")
       sim_config.scenario = next();
     else if (a == "--duration")
-      sim_config.duration = std::atof(next().c_str());
+      sim_config.duration = vegetation_nav::tools::argDouble(next());
     else if (a == "--platform")
       sim_config.platform = next();
     else if (a == "--half-window-beams")
-      config.normals.half_window_beams = std::atoi(next().c_str());
+      config.normals.half_window_beams = vegetation_nav::tools::argInt(next());
     else if (a == "--half-window-scans")
-      config.normals.half_window_scans = std::atoi(next().c_str());
+      config.normals.half_window_scans = vegetation_nav::tools::argInt(next());
     else if (a == "--scan-stride")
-      config.normals.scan_stride = std::atoi(next().c_str());
+      config.normals.scan_stride = vegetation_nav::tools::argInt(next());
     else if (a == "--no-beam-interpolation")
       interpolate = false;
     else if (a == "-h" || a == "--help") {

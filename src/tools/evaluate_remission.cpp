@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/baselines.hpp"
 #include "vegetation_nav/core/remission_classifier.hpp"
 #include "vegetation_nav/core/remission_dataset.hpp"
@@ -112,22 +113,22 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--seed")
-      seed = std::strtoull(next().c_str(), nullptr, 10);
+      seed = vegetation_nav::tools::argUint(next());
     else if (a == "--train-seeds") {
       std::stringstream ss(next());
       std::string tok;
       while (std::getline(ss, tok, ','))
         train_seeds.push_back(std::strtoull(tok.c_str(), nullptr, 10));
     } else if (a == "--duration")
-      duration = std::atof(next().c_str());
+      duration = vegetation_nav::tools::argDouble(next());
     else if (a == "--max-range")
-      max_range = std::atof(next().c_str());
+      max_range = vegetation_nav::tools::argDouble(next());
     else if (a == "--search-samples")
-      search_samples = std::strtoull(next().c_str(), nullptr, 10);
+      search_samples = vegetation_nav::tools::argUint(next());
     else if (a == "--train-samples")
-      train_samples = std::strtoull(next().c_str(), nullptr, 10);
+      train_samples = vegetation_nav::tools::argUint(next());
     else if (a == "--threads")
-      threads = std::atoi(next().c_str());
+      threads = vegetation_nav::tools::argInt(next());
     else if (a == "--coarse")
       coarse = true;
     else if (a == "--quiet")

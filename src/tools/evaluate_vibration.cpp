@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/vibration_classifier.hpp"
 #include "vegetation_nav/core/vibration_dataset.hpp"
 
@@ -44,12 +45,12 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--seed") seed = std::atoll(next().c_str());
+    if (a == "--seed") seed = vegetation_nav::tools::argInt64(next());
     else if (a == "--train-seeds") train_arg = next();
     else if (a == "--scenario") scenario = next();
     else if (a == "--config") config = next();
-    else if (a == "--grid-step") svm.log2_step = std::atoi(next().c_str());
-    else if (a == "--threads") svm.threads = std::atoi(next().c_str());
+    else if (a == "--grid-step") svm.log2_step = vegetation_nav::tools::argInt(next());
+    else if (a == "--threads") svm.threads = vegetation_nav::tools::argInt(next());
     else if (a == "--grid") {
       const std::string g = next();
       if (std::sscanf(g.c_str(), "%d,%d,%d,%d", &svm.log2_l_min, &svm.log2_l_max,

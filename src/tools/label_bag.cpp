@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/labeller.hpp"
 #include "vegetation_nav/core/material.hpp"
 #include "vegetation_nav/core/sim/simulator.hpp"
@@ -195,13 +196,13 @@ int main(int argc, char** argv) {
     else if (a == "--model") model_path = next();
     else if (a == "--output") output = next();
     else if (a == "--scenario") scenario = next();
-    else if (a == "--seed") seed = std::atoll(next().c_str());
-    else if (a == "--duration") duration = std::atof(next().c_str());
-    else if (a == "--border") lc.border_distance = std::atof(next().c_str());
-    else if (a == "--min-probability") lc.min_probability = std::atof(next().c_str());
-    else if (a == "--wheel-track") wheel_track = std::atof(next().c_str());
-    else if (a == "--wheelbase") wheelbase = std::atof(next().c_str());
-    else if (a == "--max-range") lc.max_range = std::atof(next().c_str());
+    else if (a == "--seed") seed = vegetation_nav::tools::argInt64(next());
+    else if (a == "--duration") duration = vegetation_nav::tools::argDouble(next());
+    else if (a == "--border") lc.border_distance = vegetation_nav::tools::argDouble(next());
+    else if (a == "--min-probability") lc.min_probability = vegetation_nav::tools::argDouble(next());
+    else if (a == "--wheel-track") wheel_track = vegetation_nav::tools::argDouble(next());
+    else if (a == "--wheelbase") wheelbase = vegetation_nav::tools::argDouble(next());
+    else if (a == "--max-range") lc.max_range = vegetation_nav::tools::argDouble(next());
     else if (a == "--scan") scan_topic = strip(next());
     else if (a == "--imu") imu_topic = strip(next());
     else if (a == "--odom") odom_topic = strip(next());

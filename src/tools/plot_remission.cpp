@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/remission_classifier.hpp"
 #include "vegetation_nav/core/remission_dataset.hpp"
 #include "vegetation_nav/core/training_set.hpp"
@@ -39,9 +40,9 @@ int main(int argc, char** argv) {
     else if (a == "--input")
       input = next();
     else if (a == "--seed")
-      seed = std::strtoull(next().c_str(), nullptr, 10);
+      seed = vegetation_nav::tools::argUint(next());
     else if (a == "--max-points")
-      max_points = std::strtoull(next().c_str(), nullptr, 10);
+      max_points = vegetation_nav::tools::argUint(next());
     else if (a == "--incidences")
       incidences = next();
     else {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/remission_classifier.hpp"
 #include "vegetation_nav/core/svm.hpp"
 #include "vegetation_nav/core/training_set.hpp"
@@ -55,17 +56,17 @@ int main(int argc, char** argv) {
     else if (a == "--mounting")
       mounting = next();
     else if (a == "--max-range")
-      max_range = std::atof(next().c_str());
+      max_range = vegetation_nav::tools::argDouble(next());
     else if (a == "--min-probability")
-      min_probability = std::atof(next().c_str());
+      min_probability = vegetation_nav::tools::argDouble(next());
     else if (a == "--threads")
-      tc.threads = std::atoi(next().c_str());
+      tc.threads = vegetation_nav::tools::argInt(next());
     else if (a == "--search-samples")
-      tc.max_search_samples = std::strtoull(next().c_str(), nullptr, 10);
+      tc.max_search_samples = vegetation_nav::tools::argUint(next());
     else if (a == "--train-samples")
-      tc.max_train_samples = std::strtoull(next().c_str(), nullptr, 10);
+      tc.max_train_samples = vegetation_nav::tools::argUint(next());
     else if (a == "--seed")
-      tc.seed = std::strtoull(next().c_str(), nullptr, 10);
+      tc.seed = vegetation_nav::tools::argUint(next());
     else if (a == "--coarse")
       tc.log2_step = 2;
     else if (a == "--log2-l" || a == "--log2-c") {

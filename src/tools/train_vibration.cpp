@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/vibration_classifier.hpp"
 #include "vegetation_nav/core/vibration_dataset.hpp"
 
@@ -43,9 +44,9 @@ int main(int argc, char** argv) {
     else if (a == "--seeds") seeds_arg = next();
     else if (a == "--config") config = next();
     else if (a == "--output") output = next();
-    else if (a == "--grid-step") svm.log2_step = std::atoi(next().c_str());
-    else if (a == "--threads") svm.threads = std::atoi(next().c_str());
-    else if (a == "--search-samples") svm.max_search_samples = std::strtoul(next().c_str(), nullptr, 10);
+    else if (a == "--grid-step") svm.log2_step = vegetation_nav::tools::argInt(next());
+    else if (a == "--threads") svm.threads = vegetation_nav::tools::argInt(next());
+    else if (a == "--search-samples") svm.max_search_samples = vegetation_nav::tools::argUint(next());
     else if (a == "--grid") {
       const std::string g = next();
       if (std::sscanf(g.c_str(), "%d,%d,%d,%d", &svm.log2_l_min, &svm.log2_l_max,
