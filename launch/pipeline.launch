@@ -36,11 +36,13 @@
 
   <include if="$(eval remission_model != '')" file="$(find vegetation_nav)/launch/remission_classifier.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
     <arg name="model" value="$(arg remission_model)"/>
   </include>
 
   <include if="$(eval vibration_model != '')" file="$(find vegetation_nav)/launch/vibration_labeller.launch">
     <arg name="manager" value="$(arg manager)"/>
+    <arg name="bond" value="$(arg bond)"/>
     <arg name="model" value="$(arg vibration_model)"/>
     <arg name="training_set" value="$(arg training_set)"/>
     <arg name="imu" value="$(arg imu)"/>

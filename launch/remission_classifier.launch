@@ -2,6 +2,7 @@
   <!-- Vegetation from remission: sweep (PointCloud2 from the SweepAssembler) -> classified
        (the sweep plus a p_vegetation field). See docs/remission.md. -->
   <arg name="manager" default="" doc="Name of a running nodelet manager to load into; empty = start a standalone nodelet"/>
+  <arg name="bond" default="" doc="Extra nodelet load args, e.g. --no-bond (tests)"/>
   <arg name="model" default="" doc="Model path prefix (required): PREFIX.model (libsvm) and PREFIX.meta, written by train_remission or evaluate_remission --save"/>
   <arg name="sweep" default="sweep" doc="Input topic: organized sweep cloud (fields x y z remission range incidence beam scan)"/>
   <arg name="classified" default="classified" doc="Output topic: the sweep plus FLOAT32 p_vegetation"/>
@@ -12,7 +13,7 @@
 
   <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
   <node pkg="nodelet" type="nodelet" name="remission_classifier"
-        args="$(arg _mode) vegetation_nav/RemissionClassifier $(arg manager)" output="screen">
+        args="$(arg _mode) vegetation_nav/RemissionClassifier $(arg manager) $(arg bond)" output="screen">
     <remap from="sweep" to="$(arg sweep)"/>
     <remap from="classified" to="$(arg classified)"/>
     <param name="model" value="$(arg model)"/>

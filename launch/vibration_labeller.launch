@@ -4,6 +4,7 @@
   <arg name="model" default="" doc="vibration model prefix written by train_vibration (PREFIX.model/.meta); required"/>
   <arg name="training_set" default="$(env HOME)/.ros/training_set.csv"
        doc="training-set CSV, rewritten atomically every flush_period seconds"/>
+  <arg name="bond" default="" doc="extra nodelet load args, e.g. --no-bond (tests)"/>
   <arg name="manager" default="" doc="existing nodelet manager to load into; empty = start a standalone nodelet"/>
   <arg name="imu" default="imu/data" doc="sensor_msgs/Imu topic"/>
   <arg name="odom" default="odom" doc="nav_msgs/Odometry topic (pose in the sweeps' fixed frame)"/>
@@ -17,7 +18,7 @@
   <arg name="append" default="true" doc="keep the samples already in training_set"/>
 
   <arg if="$(eval manager == '')" name="cmd" value="standalone vegetation_nav/VibrationLabeller"/>
-  <arg unless="$(eval manager == '')" name="cmd" value="load vegetation_nav/VibrationLabeller $(arg manager)"/>
+  <arg unless="$(eval manager == '')" name="cmd" value="load vegetation_nav/VibrationLabeller $(arg manager) $(arg bond)"/>
   <node pkg="nodelet" type="nodelet" name="vibration_labeller" args="$(arg cmd)" output="screen">
     <remap from="imu/data" to="$(arg imu)"/>
     <remap from="odom" to="$(arg odom)"/>
