@@ -118,13 +118,7 @@ int main(int argc, char** argv) {
   double min_time = 3.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
     if (a == "--bag")
       bag = next();
     else if (a == "--scan-topic")

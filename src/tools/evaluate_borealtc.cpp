@@ -129,13 +129,7 @@ int main(int argc, char** argv) {
   int grid[4] = {-15, 3, -5, 15};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
     if (a == "--data") data = next();
     else if (a == "--config") config = next();
     else if (a == "--no-paper") paper = false;
@@ -143,11 +137,7 @@ int main(int argc, char** argv) {
     else if (a == "--select") select = next();
     else if (a == "--grid-step") grid_step = vegetation_nav::tools::argInt(next());
     else if (a == "--grid") {
-      const std::string g = next();
-      if (std::sscanf(g.c_str(), "%d,%d,%d,%d", &grid[0], &grid[1], &grid[2], &grid[3]) != 4) {
-        usage();
-        return 2;
-      }
+      vegetation_nav::tools::argGrid(next(), &grid[0], &grid[1], &grid[2], &grid[3]);
     } else if (a == "--threads") threads = vegetation_nav::tools::argInt(next());
     else if (a == "--help" || a == "-h") {
       usage();

@@ -230,13 +230,7 @@ int main(int argc, char** argv) {
   bool interpolate = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
     if (a == "--seed")
       sim_config.seed = vegetation_nav::tools::argUint(next());
     else if (a == "--scenario")

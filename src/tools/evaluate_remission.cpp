@@ -105,13 +105,7 @@ int main(int argc, char** argv) {
   std::string save_prefix, csv_out, test_csv_out, model_in, errors_out, exclude = "curb";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
     if (a == "--seed")
       seed = vegetation_nav::tools::argUint(next());
     else if (a == "--train-seeds") {

@@ -38,26 +38,22 @@ int main(int argc, char** argv) {
   svm.log2_c_max = 11;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--seed") seed = vegetation_nav::tools::argInt64(next());
-    else if (a == "--train-seeds") train_arg = next();
-    else if (a == "--scenario") scenario = next();
-    else if (a == "--config") config = next();
-    else if (a == "--grid-step") svm.log2_step = vegetation_nav::tools::argInt(next());
-    else if (a == "--threads") svm.threads = vegetation_nav::tools::argInt(next());
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
+    if (a == "--seed")
+      seed = vegetation_nav::tools::argInt64(next());
+    else if (a == "--train-seeds")
+      train_arg = next();
+    else if (a == "--scenario")
+      scenario = next();
+    else if (a == "--config")
+      config = next();
+    else if (a == "--grid-step")
+      svm.log2_step = vegetation_nav::tools::argInt(next());
+    else if (a == "--threads")
+      svm.threads = vegetation_nav::tools::argInt(next());
     else if (a == "--grid") {
-      const std::string g = next();
-      if (std::sscanf(g.c_str(), "%d,%d,%d,%d", &svm.log2_l_min, &svm.log2_l_max,
-                      &svm.log2_c_min, &svm.log2_c_max) != 4) {
-        usage();
-        return 2;
-      }
+      vegetation_nav::tools::argGrid(next(), &svm.log2_l_min, &svm.log2_l_max, &svm.log2_c_min,
+                                     &svm.log2_c_max);
     } else if (a == "--help" || a == "-h") {
       usage();
       return 0;
@@ -114,8 +110,7 @@ int main(int argc, char** argv) {
       features, train.X, train.y, svm,
       [&points](const SvmGridPoint&, std::size_t done, std::size_t total) {
         points = total;
-        if (done % 20 == 0 || done == total)
-          std::fprintf(stderr, "  grid %zu/%zu\n", done, total);
+        if (done % 20 == 0 || done == total) std::fprintf(stderr, "  grid %zu/%zu\n", done, total);
       },
       &err);
   if (!model) {
@@ -148,8 +143,7 @@ int main(int argc, char** argv) {
             << "vibration_train_cv_accuracy: " << model->svm().cvAccuracy() << "\n"
             << "vibration_grid_points: " << points << "\n"
             << "vibration_train_seconds: "
-            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-            << "\n";
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << "\n";
   for (const auto& kv : by_speed)
     std::cout << "vibration_accuracy_speed_" << kv.first * 0.2 << ": "
               << double(kv.second.first) / double(kv.second.second) << " (" << kv.second.second

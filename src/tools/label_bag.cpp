@@ -185,13 +185,7 @@ int main(int argc, char** argv) {
   double wheel_track = 0.0, wheelbase = -1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
     if (a == "--bag") bag_path = next();
     else if (a == "--model") model_path = next();
     else if (a == "--output") output = next();

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "tool_args.hpp"
 #include "vegetation_nav/core/key_value_file.hpp"
 #include "vegetation_nav/core/material.hpp"
 #include "vegetation_nav/core/remission_classifier.hpp"
@@ -206,13 +207,7 @@ int main(int argc, char** argv) {
   double stride = 5;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "process_bag: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
     auto num = [&](double* v) {
       const std::string s = next();
       if (!parseNum(s, v)) {

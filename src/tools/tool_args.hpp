@@ -18,6 +18,16 @@ namespace tools {
   std::exit(2);
 }
 
+/// The value after flag argv[*i] (advancing *i); exits with status 2 when it is missing.
+inline std::string argValue(int argc, char** argv, int* i, const std::string& flag) {
+  if (*i + 1 >= argc) {
+    std::fprintf(stderr, "%s: %s needs a value (see --help)\n", program_invocation_short_name,
+                 flag.c_str());
+    std::exit(2);
+  }
+  return argv[++*i];
+}
+
 /// A finite double (no NaN, no inf, no trailing junk).
 inline double argDouble(const std::string& v) {
   double d = 0.0;
@@ -49,6 +59,19 @@ inline unsigned long long argUint(const std::string& v) {
   const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
   if (*end != '\0' || errno == ERANGE) badNumber(v, "a non-negative integer");
   return n;
+}
+
+/// `--grid lmin,lmax,cmin,cmax`: the log2 l and log2 C ranges of an SVM grid search, four
+/// integers separated by commas (anything else exits with status 2).
+inline void argGrid(const std::string& v, int* l_min, int* l_max, int* c_min, int* c_max) {
+  int* out[4] = {l_min, l_max, c_min, c_max};
+  std::size_t pos = 0;
+  for (int k = 0; k < 4; ++k) {
+    const std::size_t comma = v.find(',', pos);
+    if ((k < 3) != (comma != std::string::npos)) badNumber(v, "a grid lmin,lmax,cmin,cmax");
+    *out[k] = argInt(v.substr(pos, k < 3 ? comma - pos : std::string::npos));
+    pos = comma + 1;
+  }
 }
 
 }  // namespace tools

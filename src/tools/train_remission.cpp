@@ -40,13 +40,7 @@ int main(int argc, char** argv) {
   tc.max_train_samples = 20000;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "train_remission: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
     if (a == "--input")
       input = next();
     else if (a == "--output")

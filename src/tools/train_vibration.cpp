@@ -33,27 +33,24 @@ int main(int argc, char** argv) {
   SvmTrainConfig svm;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--scenario") scenario = next();
-    else if (a == "--seeds") seeds_arg = next();
-    else if (a == "--config") config = next();
-    else if (a == "--output") output = next();
-    else if (a == "--grid-step") svm.log2_step = vegetation_nav::tools::argInt(next());
-    else if (a == "--threads") svm.threads = vegetation_nav::tools::argInt(next());
-    else if (a == "--search-samples") svm.max_search_samples = vegetation_nav::tools::argUint(next());
+    auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
+    if (a == "--scenario")
+      scenario = next();
+    else if (a == "--seeds")
+      seeds_arg = next();
+    else if (a == "--config")
+      config = next();
+    else if (a == "--output")
+      output = next();
+    else if (a == "--grid-step")
+      svm.log2_step = vegetation_nav::tools::argInt(next());
+    else if (a == "--threads")
+      svm.threads = vegetation_nav::tools::argInt(next());
+    else if (a == "--search-samples")
+      svm.max_search_samples = vegetation_nav::tools::argUint(next());
     else if (a == "--grid") {
-      const std::string g = next();
-      if (std::sscanf(g.c_str(), "%d,%d,%d,%d", &svm.log2_l_min, &svm.log2_l_max,
-                      &svm.log2_c_min, &svm.log2_c_max) != 4) {
-        usage();
-        return 2;
-      }
+      vegetation_nav::tools::argGrid(next(), &svm.log2_l_min, &svm.log2_l_max, &svm.log2_c_min,
+                                     &svm.log2_c_max);
     } else if (a == "--help" || a == "-h") {
       usage();
       return 0;
@@ -114,15 +111,16 @@ int main(int argc, char** argv) {
   }
   std::ostringstream seeds_str;
   for (std::size_t i = 0; i < seeds.size(); ++i) seeds_str << (i ? "," : "") << seeds[i];
-  if (!model->save(output, {{"trained_on", "simulator scenario " + scenario},
-                            {"seeds", seeds_str.str()}, {"features_file", cfg_path}},
+  if (!model->save(output,
+                   {{"trained_on", "simulator scenario " + scenario},
+                    {"seeds", seeds_str.str()},
+                    {"features_file", cfg_path}},
                    &err)) {
     std::cerr << "train_vibration: " << err << "\n";
     return 1;
   }
-  std::cout << "cv_accuracy: " << model->svm().cvAccuracy()
-            << "\nlog2_l: " << model->svm().log2L() << "\nlog2_c: " << model->svm().log2C()
-            << "\ntrain_seconds: "
+  std::cout << "cv_accuracy: " << model->svm().cvAccuracy() << "\nlog2_l: " << model->svm().log2L()
+            << "\nlog2_c: " << model->svm().log2C() << "\ntrain_seconds: "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
             << "\nmodel: " << output << ".model\n";
   return 0;
