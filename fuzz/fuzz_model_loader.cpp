@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <string>
 
 #include "vegetation_nav/core/remission_classifier.hpp"
@@ -24,7 +25,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     model = meta;
   }
   std::string err;
-  auto svm = vegetation_nav::SvmClassifier::loadFromStrings(model, meta, &err);
+  std::map<std::string, std::string> md;
+  auto svm = vegetation_nav::SvmClassifier::loadFromStrings(model, meta, &err, &md);
   if (!svm) {
     if (err.empty()) __builtin_trap();  // a refusal must say why
     return 0;
@@ -41,8 +43,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     c.lut_range_nodes = c.lut_incidence_nodes = c.lut_remission_nodes = 4;
     c.lut_threads = 1;
     vegetation_nav::RemissionClassifier rc(c);
+    // The training-coverage mask rides in the meta: parse it as RemissionClassifier::load does.
+    vegetation_nav::RemissionCoverage coverage;
+    if (!vegetation_nav::RemissionCoverage::fromMetadata(md, &coverage, &err)) {
+      if (err.empty()) __builtin_trap();
+      return 0;
+    }
     std::shared_ptr<const vegetation_nav::SvmClassifier> shared(std::move(svm));
-    if (rc.setModel(shared, &err)) (void)rc.probability(x[0], x[1], x[2]);
+    if (rc.setModel(shared, &err, &coverage)) (void)rc.probability(x[0], x[1], x[2]);
   }
   return 0;
 }

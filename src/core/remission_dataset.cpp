@@ -24,11 +24,18 @@ class SweepSink : public sim::SimSink {
     base_T_tilt_ = p.base_T_tilt;
     info_->platform = p.name;
     info_->tilt_mode = p.tilt_mode;
+    info_->wheel_track = p.wheel_track;
+    info_->wheelbase = p.wheelbase;
     SweepAssemblerConfig ac = config_.assembler;
     ac.mode = p.tilt_mode == "fixed" ? "fixed" : "nodding";
     assembler_.reset(new SweepAssembler(ac));
+    if (config_.on_platform) config_.on_platform(p);
+  }
+  void onImu(const sim::SimImu& m) override {
+    if (config_.on_imu) config_.on_imu(m);
   }
   void onOdom(const sim::SimOdom& o) override {
+    if (config_.on_odom) config_.on_odom(o);
     odom_.push_back(o);
     while (odom_.size() > 2 && odom_[1].stamp < odom_.back().stamp - 2.0) odom_.pop_front();
     drain(false);
@@ -181,7 +188,7 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
   if (!simulator.init(err)) return false;
   out->sensor = simulator.sensor().name;
   SweepSink sink(config, on_sweep, out);
-  if (!simulator.run(sink, nullptr, err)) return false;
+  if (!simulator.run(sink, config.progress, err)) return false;
   sink.finish();
   return true;
 }

@@ -364,6 +364,7 @@ bool Simulator::run(SimSink& sink, const std::function<void(double, double)>& pr
   info.base_T_tilt.translation() = Eigen::Vector3d(P.mount_x, 0, P.mount_z);
   info.base_T_imu.translation() = Eigen::Vector3d(P.imu_x, 0, P.imu_z);
   info.wheel_track = P.wheel_track;
+  info.wheelbase = P.wheelbase;
   info.tilt_mode = P.tilt_mode;
   sink.onPlatform(info);
 

@@ -299,7 +299,7 @@ bool fitPlatt(const std::vector<double>& f, const std::vector<int>& y, bool fix_
 struct SvmClassifier::Impl {
   std::size_t dims = 0;
   FeatureScaling scaling;
-  double log2_l = 0, log2_c = 0, gamma = 0, cv_accuracy = 0, platt_a = -1, platt_b = 0;
+  double log2_l = 0, log2_c = 0, gamma = 0, cv_accuracy = 0, cv_log_loss = 0, platt_a = -1, platt_b = 0;
   std::size_t training_samples = 0, search_samples = 0, disagreements = 0;
   std::vector<SvmGridPoint> grid;
   // Owned model: SVs in libsvm order (first nsv[0] belong to label[0]).
@@ -397,6 +397,7 @@ void SvmClassifier::exportRbf(std::vector<double>* sv, std::vector<double>* coef
   *rho = (impl_->label[0] == 1 ? 1.0 : -1.0) * impl_->rho;
 }
 double SvmClassifier::cvAccuracy() const { return impl_->cv_accuracy; }
+double SvmClassifier::cvLogLoss() const { return impl_->cv_log_loss; }
 double SvmClassifier::log2L() const { return impl_->log2_l; }
 double SvmClassifier::log2C() const { return impl_->log2_c; }
 double SvmClassifier::plattA() const { return impl_->platt_a; }
@@ -589,16 +590,39 @@ std::unique_ptr<SvmClassifier> SvmClassifier::train(const std::vector<std::vecto
     for (int t = 0; t < nt; ++t) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
   }
-  // Best: highest CV accuracy; ties go to the smoothest model (largest l, then smallest C).
-  std::size_t best = 0;
-  for (std::size_t g = 1; g < total; ++g) {
+  // Best: highest CV accuracy. Separable data saturates accuracy on a subsample (every
+  // error is 1/ns), so ties are broken by the out-of-fold log-loss of the Platt-calibrated
+  // probabilities (the quantity the map consumes), then by the smoothest model (largest l,
+  // then smallest C).
+  double best_acc = 0.0;
+  for (std::size_t g = 0; g < total; ++g) best_acc = std::max(best_acc, acc[g]);
+  std::vector<double> loss(total, std::numeric_limits<double>::infinity());
+  for (std::size_t g = 0; g < total; ++g) {
+    if (acc[g] != best_acc) continue;
+    double a = 0, b = 0;
+    if (!fitPlatt(oof[g], sy, config.platt_zero_bias, &a, &b, nullptr) || !(a < 0.0)) continue;
+    double nll = 0.0;
+    for (std::size_t i = 0; i < ns; ++i) {
+      const double z = a * oof[g][i] + b;  // P(y=1) = 1 / (1 + exp(z))
+      // -log P(y_i) = log(1 + exp(+-z)), computed without overflow.
+      const double t = sy[i] == 1 ? z : -z;
+      nll += t > 0 ? t + std::log1p(std::exp(-t)) : std::log1p(std::exp(t));
+    }
+    loss[g] = nll / static_cast<double>(ns);
+  }
+  std::size_t best = total;
+  for (std::size_t g = 0; g < total; ++g) {
+    if (acc[g] != best_acc) continue;
+    if (best == total) {
+      best = g;
+      continue;
+    }
     const auto& pb = points[best];
     const auto& pg = points[g];
-    if (acc[g] > acc[best] ||
-        (acc[g] == acc[best] &&
-         (pg.first > pb.first || (pg.first == pb.first && pg.second < pb.second))))
-      best = g;
+    const bool smoother = pg.first > pb.first || (pg.first == pb.first && pg.second < pb.second);
+    if (loss[g] < loss[best] || (loss[g] == loss[best] && smoother)) best = g;
   }
+  m.cv_log_loss = loss[best];
   m.grid.reserve(total);
   for (std::size_t g = 0; g < total; ++g)
     m.grid.push_back(SvmGridPoint{static_cast<double>(points[g].first),
@@ -669,7 +693,8 @@ bool SvmClassifier::save(const std::string& prefix,
       "format",         "version",         "dims",        "scale_min",
       "scale_max",      "platt_a",         "platt_b",     "log2_l",
       "log2_c",         "gamma",           "cv_accuracy", "training_samples",
-      "search_samples", "support_vectors", "grid_points", "platt_sign_disagreements"};
+      "search_samples", "support_vectors", "grid_points", "platt_sign_disagreements",
+      "cv_log_loss"};
   for (const auto& kv : metadata) {
     if (reserved.count(kv.first)) {
       setErr(err, "metadata key '" + kv.first + "' is reserved");
@@ -715,6 +740,7 @@ bool SvmClassifier::save(const std::string& prefix,
   meta += "log2_c: " + fmt(m.log2_c) + "\n";
   meta += "gamma: " + fmt(m.gamma) + "\n";
   meta += "cv_accuracy: " + fmt(m.cv_accuracy) + "\n";
+  if (std::isfinite(m.cv_log_loss)) meta += "cv_log_loss: " + fmt(m.cv_log_loss) + "\n";
   meta += "training_samples: " + std::to_string(m.training_samples) + "\n";
   meta += "search_samples: " + std::to_string(m.search_samples) + "\n";
   meta += "support_vectors: " + std::to_string(m.l) + "\n";
@@ -823,6 +849,9 @@ std::unique_ptr<SvmClassifier> SvmClassifier::loadFromStrings(
     return fail("meta 'log2_c' missing or out of range");
   if (!num("cv_accuracy", &m.cv_accuracy) || m.cv_accuracy < 0 || m.cv_accuracy > 1)
     return fail("meta 'cv_accuracy' missing or not in [0, 1]");
+  m.cv_log_loss = std::numeric_limits<double>::quiet_NaN();  // optional (older models lack it)
+  if (need("cv_log_loss", &v) && (!parseDouble(v, &m.cv_log_loss) || m.cv_log_loss < 0))
+    return fail("meta 'cv_log_loss' is not a non-negative number");
   long long ts = 0;
   if (!need("training_samples", &v) || !parseLong(v, &ts) || ts < 0)
     return fail("meta 'training_samples' missing or negative");

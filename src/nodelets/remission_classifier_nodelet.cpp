@@ -135,6 +135,7 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
     stat.add("points_invalid", stats_.invalid);
     stat.add("points_beyond_range", stats_.beyond_range);
     stat.add("points_outside_feature_box", stats_.outside_box);
+    stat.add("points_outside_training_coverage", stats_.uncovered);
   }
 
   std::mutex mutex_;

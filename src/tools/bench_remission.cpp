@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   std::size_t n_sweeps = 20;
   bool logit_table = false;
+  int nodes[3] = {0, 0, 0};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
@@ -40,10 +41,17 @@ int main(int argc, char** argv) {
       n_sweeps = vegetation_nav::tools::argUint(next());
     else if (a == "--logit-table")
       logit_table = true;
+    else if (a == "--lut-nodes") {
+      const std::string v = next();
+      if (std::sscanf(v.c_str(), "%d,%d,%d", &nodes[0], &nodes[1], &nodes[2]) != 3) {
+        std::fprintf(stderr, "bench_remission: --lut-nodes wants R,I,M\n");
+        return 2;
+      }
+    }
     else {
       std::fprintf(stderr,
                    "usage: bench_remission [--model PREFIX] [--seed N] [--sweeps N] "
-                   "[--logit-table]\n");
+                   "[--logit-table] [--lut-nodes R,I,M]\n");
       return a == "-h" || a == "--help" ? 0 : 2;
     }
   }
@@ -63,6 +71,16 @@ int main(int argc, char** argv) {
   // ---- the model ----
   RemissionClassifierConfig rc;
   rc.lut_interpolate_logit = logit_table;
+  if (nodes[0] > 0) {
+    rc.lut_range_nodes = nodes[0];
+    rc.lut_incidence_nodes = nodes[1];
+    rc.lut_remission_nodes = nodes[2];
+  }
+  std::string why;
+  if (!rc.validate(&why)) {
+    std::fprintf(stderr, "bench_remission: %s\n", why.c_str());
+    return 2;
+  }
   RemissionClassifier clf(rc);
   if (!model.empty()) {
     if (!clf.load(model, &err)) {
@@ -119,17 +137,53 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_remission: no classifiable points\n");
     return 1;
   }
-  // LUT on the classifiable points, repeated for a stable timing.
-  double sink = 0.0;
-  std::size_t lut_n = 0;
-  const double t0 = now();
-  double t1 = t0;
-  while (t1 - t0 < 1.0) {
-    for (const Q& p : q) sink += clf.probabilityLut(p.r, p.i, p.m);
-    lut_n += q.size();
-    t1 = now();
+  // LUT on the classifiable points (the batch kernel classify() runs per point), repeated
+  // for a stable timing.
+  std::vector<float> rim(3 * q.size()), lut_out(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    rim[3 * k] = q[k].r;
+    rim[3 * k + 1] = q[k].i;
+    rim[3 * k + 2] = q[k].m;
   }
-  const double lut_rate = lut_n / (t1 - t0);
+  // Five rounds alternate the table and libsvm (so load on a shared machine hits both alike);
+  // each rate is the best round's. libsvm runs on successive slices of the same points.
+  const SvmClassifier& svm = *clf.svm();
+  double sink = 0.0, lut_rate = 0.0, svm_rate = 0.0;
+  std::vector<double> exact;
+  exact.reserve(q.size());
+  for (int round = 0; round < 5; ++round) {
+    std::size_t n = 0;
+    const double a0 = now();
+    double a1 = a0;
+    while (a1 - a0 < 0.2) {
+      clf.probabilityLut(rim.data(), q.size(), lut_out.data());
+      sink += lut_out[n % q.size()];
+      n += q.size();
+      a1 = now();
+    }
+    lut_rate = std::max(lut_rate, n / (a1 - a0));
+    if (exact.size() >= q.size()) continue;
+    const std::size_t start = exact.size();
+    const double b0 = now();
+    double b1 = b0;
+    while (exact.size() < q.size()) {
+      const Q& p = q[exact.size()];
+      const double x[3] = {p.r, p.i, p.m};
+      exact.push_back(svm.probability(x));  // libsvm's svm_predict_values + Platt
+      if ((exact.size() & 1023) == 0 && (b1 = now()) - b0 > 4.0) break;
+    }
+    b1 = now();
+    svm_rate = std::max(svm_rate, (exact.size() - start) / (b1 - b0));
+  }
+  // The per-call API (gating with outcome, double arguments) for comparison.
+  std::size_t call_n = 0;
+  const double tc0 = now();
+  double tc1 = tc0;
+  while (tc1 - tc0 < 1.0) {
+    for (const Q& p : q) sink += clf.probabilityLut(p.r, p.i, p.m);
+    call_n += q.size();
+    tc1 = now();
+  }
   // Whole sweeps through classify() (gating included), as the nodelet runs it.
   std::vector<float> out;
   std::size_t sweep_n = 0;
@@ -143,21 +197,11 @@ int main(int argc, char** argv) {
     sweep_n += all_points;
     t3 = now();
   }
-  // libsvm on (a time-bounded prefix of) the same points.
-  std::size_t svm_n = 0, agree = 0;
+  std::size_t agree = 0;
   double max_abs = 0.0, sum_abs = 0.0;
-  const double t4 = now();
-  double t5 = t4;
-  std::vector<double> exact;
-  exact.reserve(q.size());
-  for (; svm_n < q.size(); ++svm_n) {
-    exact.push_back(clf.probabilityExact(q[svm_n].r, q[svm_n].i, q[svm_n].m));
-    if ((svm_n & 1023) == 0 && (t5 = now()) - t4 > 20.0) break;
-  }
-  t5 = now();
-  const double svm_rate = exact.size() / (t5 - t4);
+
   for (std::size_t k = 0; k < exact.size(); ++k) {
-    const double pl = clf.probabilityLut(q[k].r, q[k].i, q[k].m);
+    const double pl = lut_out[k];
     if ((pl >= 0.5) == (exact[k] >= 0.5)) ++agree;
     max_abs = std::max(max_abs, std::fabs(pl - exact[k]));
     sum_abs += std::fabs(pl - exact[k]);
@@ -175,6 +219,7 @@ int main(int argc, char** argv) {
               (b.max[1] - b.min[1]) / (rc.lut_incidence_nodes - 1),
               (b.max[2] - b.min[2]) / (rc.lut_remission_nodes - 1));
   std::printf("lut_points_per_s: %.0f\n", lut_rate);
+  std::printf("lut_single_call_points_per_s: %.0f\n", call_n / (tc1 - tc0));
   std::printf("classify_sweep_points_per_s: %.0f\n", sweep_n / (t3 - t2));
   std::printf("libsvm_points_per_s: %.0f\n", svm_rate);
   std::printf("libsvm_points_timed: %zu\n", exact.size());

@@ -1,8 +1,11 @@
 // Evaluates the remission classifier the way the paper's Sec. VI-B does: train on simulated
 // training locations (seeds other than --seed), test on the simulated test location (--seed),
 // print the Table I confusion matrix and the baselines' accuracies as `key: value` lines.
-// Labels come from the simulator's ground truth (vegetation vs street materials) until the
-// self-supervised VibrationLabeller output is wired in.
+// Training labels are self-supervised by default (--labels self): a vibration classifier
+// trained on the simulator's vibration tracks labels what the wheels roll over, through the
+// same SweepAssembler and VibrationLabeller cores the nodelets run; no truth enters training.
+// --labels truth trains on the simulator's per-beam truth instead. Test labels are always the
+// truth.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +21,7 @@
 #include "vegetation_nav/core/baselines.hpp"
 #include "vegetation_nav/core/remission_classifier.hpp"
 #include "vegetation_nav/core/remission_dataset.hpp"
+#include "vegetation_nav/core/selfsup_dataset.hpp"
 #include "vegetation_nav/core/sim/world.hpp"
 #include "vegetation_nav/core/svm.hpp"
 #include "vegetation_nav/core/training_set.hpp"
@@ -29,20 +33,29 @@ namespace {
 void usage() {
   std::fprintf(stderr,
                "usage: evaluate_remission [--seed N] [--train-seeds a,b,...] [--duration S]\n"
+               "         [--labels self|truth] [--vibration-seeds a,b] [--vibration-model PREFIX]\n"
                "         [--max-range M] [--search-samples N] [--train-samples N] [--threads N]\n"
                "         [--coarse] [--save PREFIX] [--write-training-set FILE.csv]\n"
                "         [--write-test-set FILE.csv] [--collect-only] [--model PREFIX] [--quiet]\n"
                "         [--write-errors FILE.csv] [--exclude LIST] [--skip-baselines]\n"
                "  --model PREFIX      evaluate this model instead of training one\n"
                "  --write-errors F    misclassified test points (with true material) as CSV\n"
+               "  --write-predictions F  every test point with p, outcome and unmasked p as CSV\n"
+               "  --coverage-bins R,I,M   training-coverage mask bins (default 16,12,24)\n"
+               "  --coverage-min-samples N  samples a bin needs (default 3; 0 = no mask)\n"
                "  --skip-baselines    only the remission SVM (the baselines take minutes)\n"
                "  --seed N            test world (scenario 'test'), default 1\n"
+               "  --labels self       training labels from the vibration classifier (default);\n"
+               "           truth      from the simulator's per-beam truth\n"
+               "  --vibration-seeds L vibration tracks the vibration classifier is trained on\n"
+               "                      (default N+200,N+201); --vibration-model uses a saved one\n"
                "  --train-seeds LIST  training worlds (scenario 'training'), default N+100,N+101\n"
                "  --duration S        simulate only S seconds per world (0 = whole path)\n"
                "  --coarse            log2 step 2 instead of the paper's full grid\n"
                "  --exclude LIST      street/vegetation materials left out of training and test\n"
                "                      (default 'curb': the street/grass border, as in the paper;\n"
-               "                      'none' keeps every isStreet/isVegetation material)\n");
+               "                      'none' keeps every isStreet/isVegetation material);\n"
+               "                      with --labels self it applies to the test set only\n");
 }
 
 struct Confusion {
@@ -103,6 +116,9 @@ int main(int argc, char** argv) {
   int threads = 2;
   bool coarse = false, quiet = false, collect_only = false, skip_baselines = false;
   std::string save_prefix, csv_out, test_csv_out, model_in, errors_out, exclude = "curb";
+  std::string labels = "self", vibration_model, predictions_out;
+  RemissionCoverageConfig coverage_config;
+  std::vector<uint64_t> vibration_seeds;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
@@ -113,7 +129,27 @@ int main(int argc, char** argv) {
       std::string tok;
       while (std::getline(ss, tok, ','))
         train_seeds.push_back(std::strtoull(tok.c_str(), nullptr, 10));
-    } else if (a == "--duration")
+    } else if (a == "--vibration-seeds") {
+      std::stringstream ss(next());
+      std::string tok;
+      while (std::getline(ss, tok, ','))
+        vibration_seeds.push_back(vegetation_nav::tools::argUint(tok.c_str()));
+    } else if (a == "--coverage-bins") {
+      const std::string v = next();
+      if (std::sscanf(v.c_str(), "%d,%d,%d", &coverage_config.bins[0], &coverage_config.bins[1],
+                      &coverage_config.bins[2]) != 3) {
+        std::fprintf(stderr, "evaluate_remission: --coverage-bins wants R,I,M\n");
+        return 2;
+      }
+    } else if (a == "--coverage-min-samples")
+      coverage_config.min_samples = vegetation_nav::tools::argInt(next());
+    else if (a == "--write-predictions")
+      predictions_out = next();
+    else if (a == "--labels")
+      labels = next();
+    else if (a == "--vibration-model")
+      vibration_model = next();
+    else if (a == "--duration")
       duration = vegetation_nav::tools::argDouble(next());
     else if (a == "--max-range")
       max_range = vegetation_nav::tools::argDouble(next());
@@ -153,6 +189,19 @@ int main(int argc, char** argv) {
     }
   }
   if (train_seeds.empty()) train_seeds = {seed + 100, seed + 101};
+  if (vibration_seeds.empty()) vibration_seeds = {seed + 200, seed + 201};
+  if (labels != "self" && labels != "truth") {
+    std::fprintf(stderr, "evaluate_remission: --labels must be 'self' or 'truth'\n");
+    return 2;
+  }
+  const bool self_labels = labels == "self";
+  {
+    std::string why;
+    if (!coverage_config.validate(&why)) {
+      std::fprintf(stderr, "evaluate_remission: %s\n", why.c_str());
+      return 2;
+    }
+  }
   for (uint64_t s : train_seeds)
     if (s == seed) {
       std::fprintf(stderr, "evaluate_remission: training seeds must differ from --seed\n");
@@ -181,20 +230,81 @@ int main(int argc, char** argv) {
   std::string err;
   const double t0 = now();
 
-  // ---- training data (simulator ground truth labels) ----
+  // ---- training data ----
   std::vector<LabelledPoint> train;
   SimSweepInfo info;
-  for (uint64_t s : train_seeds) {
-    if (!collect("training", s, duration, max_range, excluded, &train, &n_excluded_train, &info,
-                 &err)) {
-      std::fprintf(stderr, "evaluate_remission: simulating training seed %llu: %s\n",
-                   static_cast<unsigned long long>(s), err.c_str());
+  double train_label_agreement = 1.0, vibration_cv = 0.0;
+  if (self_labels) {
+    std::shared_ptr<const VibrationClassifier> vib;
+    if (!vibration_model.empty()) {
+      vib = VibrationClassifier::load(vibration_model, &err);
+    } else {
+      std::fprintf(stderr, "training the vibration classifier on vibration seeds");
+      for (uint64_t s : vibration_seeds)
+        std::fprintf(stderr, " %llu", static_cast<unsigned long long>(s));
+      std::fprintf(stderr, "\n");
+      SvmTrainConfig vc;
+      vc.log2_step = 2;
+      vc.threads = threads;
+      vib = trainSimulatedVibrationClassifier(vibration_seeds, "", vc, nullptr, &err);
+    }
+    if (!vib) {
+      std::fprintf(stderr, "evaluate_remission: vibration classifier: %s\n", err.c_str());
       return 1;
     }
-    std::fprintf(stderr,
-                 "training world seed %llu: %llu sweeps (%llu misaligned), %zu points so far\n",
-                 static_cast<unsigned long long>(s), static_cast<unsigned long long>(info.sweeps),
-                 static_cast<unsigned long long>(info.sweeps_misaligned), train.size());
+    vibration_cv = vib->svm().cvAccuracy();
+    SelfSupervisedSet set;
+    std::vector<RangeDifferenceFeature> rough_all, rough;  // per point id
+    for (uint64_t s : train_seeds) {
+      SelfSupervisedSetConfig c;
+      c.sim.scenario = "training";
+      c.sim.seed = s;
+      c.sim.duration = duration;
+      c.labeller.max_range = max_range;
+      const SimSweepInfo* si = &set.sweeps;
+      const auto on_sweep = [&](const Sweep& sw, const std::vector<Material>&, uint64_t) {
+        rangeDifferenceFeatures(sw, si->angle_min, si->angle_increment, &rough);
+        rough_all.insert(rough_all.end(), rough.begin(), rough.end());
+      };
+      if (!simulateSelfSupervisedSet(c, vib, &set, on_sweep, &err)) {
+        std::fprintf(stderr, "evaluate_remission: self-supervised labels, training seed %llu: %s\n",
+                     static_cast<unsigned long long>(s), err.c_str());
+        return 1;
+      }
+      info = set.sweeps;
+      std::fprintf(stderr,
+                   "training world seed %llu: %llu sweeps, %zu self-supervised samples so far\n",
+                   static_cast<unsigned long long>(s),
+                   static_cast<unsigned long long>(set.sweeps.sweeps), set.samples.size());
+    }
+    train_label_agreement = set.labelAgreement();
+    for (const LabelledSample& ls : set.samples) {
+      const TrainingSample& t = ls.sample;
+      if (!(t.range <= max_range) || !std::isfinite(t.incidence) || !std::isfinite(t.remission))
+        continue;
+      LabelledPoint p;
+      p.range = static_cast<float>(t.range);
+      p.incidence = static_cast<float>(t.incidence);
+      p.remission = static_cast<float>(t.remission);
+      p.label = t.label;
+      p.material = set.truth[ls.tag];
+      p.roughness = rough_all[ls.tag].roughness;
+      p.roughness_valid = rough_all[ls.tag].valid;
+      train.push_back(p);
+    }
+  } else {
+    for (uint64_t s : train_seeds) {
+      if (!collect("training", s, duration, max_range, excluded, &train, &n_excluded_train, &info,
+                   &err)) {
+        std::fprintf(stderr, "evaluate_remission: simulating training seed %llu: %s\n",
+                     static_cast<unsigned long long>(s), err.c_str());
+        return 1;
+      }
+      std::fprintf(stderr,
+                   "training world seed %llu: %llu sweeps (%llu misaligned), %zu points so far\n",
+                   static_cast<unsigned long long>(s), static_cast<unsigned long long>(info.sweeps),
+                   static_cast<unsigned long long>(info.sweeps_misaligned), train.size());
+    }
   }
   const std::string sensor = info.sensor, platform = info.platform + "/" + info.tilt_mode;
   std::vector<LabelledPoint> test;
@@ -257,31 +367,57 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double t_train = now();
-  if (!save_prefix.empty() &&
-      !svm->save(save_prefix, RemissionClassifier::modelMetadata(sensor, platform, max_range),
-                 &err)) {
-    std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
-    return 1;
-  }
   RemissionClassifierConfig rc;
   rc.max_range = max_range;
-  RemissionClassifier clf(rc);
-  if (!clf.setModel(svm, &err)) {
-    std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
-    return 1;
+  RemissionClassifier clf(rc), unmasked(rc);
+  RemissionCoverage coverage;
+  if (model_in.empty()) {
+    coverage = RemissionCoverage::forModel(*svm, X, coverage_config);
+    if (!clf.setModel(svm, &err, &coverage) || !unmasked.setModel(svm, &err)) {
+      std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+      return 1;
+    }
+    if (!save_prefix.empty() &&
+        !svm->save(save_prefix,
+                   RemissionClassifier::modelMetadata(sensor, platform, max_range, &coverage),
+                   &err)) {
+      std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+      return 1;
+    }
+  } else {
+    if (!clf.load(model_in, &err) || !unmasked.setModel(svm, &err)) {
+      std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+      return 1;
+    }
+    coverage = clf.coverage();
+    if (coverage.empty() && coverage_config.min_samples > 0) {
+      // A model without a coverage mask: give it the one of this run's training data.
+      coverage = RemissionCoverage::forModel(*svm, X, coverage_config);
+      if (!clf.setModel(svm, &err, &coverage)) {
+        std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+        return 1;
+      }
+    }
   }
-  Confusion lut, exact;
-  uint64_t outside = 0;
+  Confusion lut, exact, all_points;
+  uint64_t outside = 0, uncovered = 0;
   std::vector<uint64_t> mat_n(static_cast<std::size_t>(Material::Count), 0),
       mat_err(static_cast<std::size_t>(Material::Count), 0);
   std::vector<uint64_t> range_n(12, 0), range_err(12, 0);
   FILE* ef = errors_out.empty() ? nullptr : std::fopen(errors_out.c_str(), "w");
   if (ef) std::fprintf(ef, "range,incidence,remission,label,material,p_vegetation\n");
+  FILE* pf = predictions_out.empty() ? nullptr : std::fopen(predictions_out.c_str(), "w");
+  if (pf) std::fprintf(pf, "range,incidence,remission,label,material,p_vegetation,outcome,p_unmasked\n");
   for (const LabelledPoint& p : test) {
-    RemissionOutcome o;
+    RemissionOutcome o, ou;
     const double pl = clf.probabilityLut(p.range, p.incidence, p.remission, &o);
+    const double pu = unmasked.probabilityLut(p.range, p.incidence, p.remission, &ou);
+    if (pf)
+      std::fprintf(pf, "%.4f,%.4f,%.1f,%d,%s,%.4f,%d,%.4f\n", p.range, p.incidence, p.remission,
+                   p.label, sim::materialName(p.material), pl, static_cast<int>(o), pu);
+    if (ou == RemissionOutcome::Classified) all_points.add(p.label, pu >= 0.5 ? 1 : 0);
     if (o != RemissionOutcome::Classified) {
-      ++outside;
+      ++(o == RemissionOutcome::Uncovered ? uncovered : outside);
       continue;
     }
     const int pred = pl >= 0.5 ? 1 : 0;
@@ -297,52 +433,62 @@ int main(int argc, char** argv) {
       ++mat_err[mi];
       ++range_err[ri];
     }
-    exact.add(p.label, clf.probabilityExact(p.range, p.incidence, p.remission) >= 0.5 ? 1 : 0);
+    // The exact SVM on the same points (its own coverage test differs at the mask's edges).
+    exact.add(p.label,
+              unmasked.probabilityExact(p.range, p.incidence, p.remission) >= 0.5 ? 1 : 0);
   }
+  if (pf) std::fclose(pf);
   if (ef) std::fclose(ef);
   const double t_eval = now();
 
-  if (skip_baselines) {
-    std::printf("remission_precision: %.6f\nremission_recall: %.6f\n", lut.precision(),
-                lut.recall());
-    return 0;
-  }
-  // ---- baseline 1: one remission threshold ----
   RemissionThreshold thr;
-  if (!thr.fit(rem, y, &err)) {
-    std::fprintf(stderr, "evaluate_remission: threshold: %s\n", err.c_str());
-    return 1;
-  }
-  Confusion thr_c;
-  for (const LabelledPoint& p : test) thr_c.add(p.label, thr.predict(p.remission));
+  Confusion thr_c, rd;
+  double rough_cv = 0.0, rough_log2_l = 0.0, rough_log2_c = 0.0;
+  if (!skip_baselines) {
+    // ---- baseline 1: one remission threshold ----
+    if (!thr.fit(rem, y, &err)) {
+      std::fprintf(stderr, "evaluate_remission: threshold: %s\n", err.c_str());
+      return 1;
+    }
+    for (const LabelledPoint& p : test) thr_c.add(p.label, thr.predict(p.remission));
 
-  // ---- baseline 2: range-difference roughness SVM ----
-  std::vector<std::vector<double>> Xr;
-  std::vector<int> yr;
-  for (const LabelledPoint& p : train)
-    if (p.roughness_valid) {
-      Xr.push_back({p.roughness, p.range});
-      yr.push_back(p.label);
+    // ---- baseline 2: range-difference roughness SVM ----
+    std::vector<std::vector<double>> Xr;
+    std::vector<int> yr;
+    for (const LabelledPoint& p : train)
+      if (p.roughness_valid) {
+        Xr.push_back({p.roughness, p.range});
+        yr.push_back(p.label);
+      }
+    SvmTrainConfig rtc = tc;
+    rtc.log2_step = 2;  // the baseline gets the coarse grid (its grid is not given in the paper)
+    // Roughness classes overlap heavily, which makes libsvm slow (at C > 2^9 it runs into its
+    // iteration limit): smaller sets and C <= 2^9 for the baseline; the chosen point is printed.
+    rtc.max_search_samples = std::min<std::size_t>(search_samples, 1500);
+    rtc.max_train_samples = std::min<std::size_t>(train_samples, 5000);
+    rtc.log2_c_max = std::min(rtc.log2_c_max, 9);
+    std::unique_ptr<SvmClassifier> rough(SvmClassifier::train(Xr, yr, rtc, nullptr, &err));
+    if (!rough) {
+      std::fprintf(stderr, "evaluate_remission: range-difference SVM: %s\n", err.c_str());
+      return 1;
     }
-  SvmTrainConfig rtc = tc;
-  rtc.log2_step = 2;  // the baseline gets the coarse grid (its grid is not given in the paper)
-  // Roughness classes overlap heavily, which makes libsvm slow: smaller sets for the baseline.
-  rtc.max_search_samples = std::min<std::size_t>(search_samples, 1500);
-  rtc.max_train_samples = std::min<std::size_t>(train_samples, 5000);
-  std::unique_ptr<SvmClassifier> rough(SvmClassifier::train(Xr, yr, rtc, nullptr, &err));
-  if (!rough) {
-    std::fprintf(stderr, "evaluate_remission: range-difference SVM: %s\n", err.c_str());
-    return 1;
+    for (const LabelledPoint& p : test)
+      if (p.roughness_valid) {
+        const double x[2] = {p.roughness, p.range};
+        rd.add(p.label, rough->predict(x));
+      }
+
+    rough_cv = rough->cvAccuracy();
+    rough_log2_l = rough->log2L();
+    rough_log2_c = rough->log2C();
   }
-  Confusion rd;
-  for (const LabelledPoint& p : test)
-    if (p.roughness_valid) {
-      const double x[2] = {p.roughness, p.range};
-      rd.add(p.label, rough->predict(x));
-    }
   const double t_end = now();
 
-  std::printf("labels: simulator_ground_truth\n");
+  std::printf("labels: %s\n", self_labels ? "self_supervised_vibration" : "simulator_ground_truth");
+  if (self_labels) {
+    std::printf("vibration_cv_accuracy: %.6f\n", vibration_cv);
+    std::printf("train_label_agreement: %.6f\n", train_label_agreement);
+  }
   std::printf("test_seed: %llu\n", static_cast<unsigned long long>(seed));
   std::printf("train_seeds:");
   for (uint64_t s : train_seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
@@ -359,8 +505,8 @@ int main(int argc, char** argv) {
   std::printf(
       "sweeps_misaligned: %llu\n",
       static_cast<unsigned long long>(info.sweeps_misaligned + test_info.sweeps_misaligned));
-  std::printf("svm_log2_l: %g\nsvm_log2_c: %g\nsvm_cv_accuracy: %.6f\n", svm->log2L(), svm->log2C(),
-              svm->cvAccuracy());
+  std::printf("svm_log2_l: %g\nsvm_log2_c: %g\nsvm_cv_accuracy: %.6f\nsvm_cv_log_loss: %.6g\n",
+              svm->log2L(), svm->log2C(), svm->cvAccuracy(), svm->cvLogLoss());
   std::printf("svm_support_vectors: %zu\nsvm_training_samples: %zu\n", svm->supportVectors(),
               svm->trainingSamples());
   std::printf("platt_a: %.6g\nplatt_b: %.6g\nplatt_sign_disagreements: %zu\n", svm->plattA(),
@@ -375,6 +521,12 @@ int main(int argc, char** argv) {
   std::printf("table_veg_as_street: %llu\ntable_street_as_street: %llu\n",
               static_cast<unsigned long long>(lut.fn), static_cast<unsigned long long>(lut.tn));
   std::printf("remission_outside_box: %llu\n", static_cast<unsigned long long>(outside));
+  std::printf("coverage_bins: %d,%d,%d\ncoverage_min_samples: %d\ncoverage_occupied_share: %.4f\n",
+              coverage.bins[0], coverage.bins[1], coverage.bins[2], coverage.min_samples,
+              coverage.occupiedShare());
+  std::printf("remission_uncovered: %llu\n", static_cast<unsigned long long>(uncovered));
+  std::printf("remission_classified_share: %.6f\n",
+              test.empty() ? 0.0 : double(lut.n()) / double(test.size()));
   std::printf("remission_precision: %.6f\n", lut.precision());
   std::printf("remission_recall: %.6f\n", lut.recall());
   std::printf("remission_accuracy: %.6f\n", lut.accuracy());
@@ -388,13 +540,21 @@ int main(int argc, char** argv) {
     if (range_n[r])
       std::printf("remission_error_rate_range_%02d_%02ddm: %.6f\n", static_cast<int>(r * 5),
                   static_cast<int>(r * 5 + 5), double(range_err[r]) / range_n[r]);
+  std::printf("remission_unmasked_precision: %.6f\n", all_points.precision());
+  std::printf("remission_unmasked_recall: %.6f\n", all_points.recall());
+  std::printf("remission_unmasked_classified_share: %.6f\n",
+              test.empty() ? 0.0 : double(all_points.n()) / double(test.size()));
   std::printf("remission_exact_precision: %.6f\n", exact.precision());
   std::printf("remission_exact_recall: %.6f\n", exact.recall());
-  std::printf("threshold_value: %.1f\n", thr.threshold);
-  std::printf("threshold_accuracy: %.6f\n", thr_c.accuracy());
-  std::printf("range_difference_points: %llu\n", static_cast<unsigned long long>(rd.n()));
-  std::printf("range_difference_accuracy: %.6f\n", rd.accuracy());
-  std::printf("range_difference_cv_accuracy: %.6f\n", rough->cvAccuracy());
+  if (!skip_baselines) {
+    std::printf("threshold_value: %.1f\n", thr.threshold);
+    std::printf("threshold_accuracy: %.6f\n", thr_c.accuracy());
+    std::printf("range_difference_points: %llu\n", static_cast<unsigned long long>(rd.n()));
+    std::printf("range_difference_accuracy: %.6f\n", rd.accuracy());
+    std::printf("range_difference_cv_accuracy: %.6f\n", rough_cv);
+    std::printf("range_difference_log2_l: %g\nrange_difference_log2_c: %g\n", rough_log2_l,
+                rough_log2_c);
+  }
   std::printf(
       "time_simulate_s: %.1f\ntime_train_s: %.1f\ntime_evaluate_s: %.1f\ntime_baselines_s: %.1f\n",
       t_sim - t0, t_train - t_sim, t_eval - t_train, t_end - t_eval);

@@ -27,7 +27,7 @@
 #include "tool_args.hpp"
 #include "vegetation_nav/core/labeller.hpp"
 #include "vegetation_nav/core/material.hpp"
-#include "vegetation_nav/core/sim/simulator.hpp"
+#include "vegetation_nav/core/selfsup_dataset.hpp"
 #include "vegetation_nav/core/sweep_assembler.hpp"
 #include "vegetation_nav/core/training_set.hpp"
 #include "vegetation_nav/core/vibration_classifier.hpp"
@@ -74,101 +74,6 @@ class ProgressBar {
  private:
   std::chrono::steady_clock::time_point last_{};
   int last_permille_ = -1;
-};
-
-// Simulator mode: SimSink that feeds assembler + labeller and keeps the beam truth.
-class LabelSink : public sim::SimSink {
- public:
-  LabelSink(LabellingPipeline* pipe, SweepAssembler* asm_, std::vector<LabelledSample>* out)
-      : pipe_(pipe), asm_(asm_), out_(out) {
-    cb_ = [this](const LabelledSample& s) { out_->push_back(s); };
-  }
-  void onPlatform(const sim::SimPlatformInfo& p) override { base_T_tilt_ = p.base_T_tilt; }
-  void onImu(const sim::SimImu& m) override {
-    VibrationImuSample s;
-    s.stamp = m.stamp;
-    for (int i = 0; i < 3; ++i) {
-      s.acc[i] = m.linear_acceleration[i];
-      s.gyro[i] = m.angular_velocity[i];
-    }
-    pipe_->addImu(s, cb_);
-  }
-  void onOdom(const sim::SimOdom& o) override {
-    odom_.push_back(o);
-    while (odom_.size() > 2 && odom_[1].stamp < o.stamp - 5.0) odom_.pop_front();
-    pipe_->addOdom(o.stamp, o.odom_T_base, o.v, o.w, cb_);
-    drainScans();
-  }
-  void onScan(const sim::SimScan& s) override {
-    scans_.push_back(s);
-    drainScans();
-  }
-  void finish() {
-    drainScans();
-    Sweep sw;
-    if (asm_->flush(&sw)) onSweep(sw);
-    pipe_->flush(cb_);
-  }
-
- private:
-  bool poseAt(double t, Eigen::Isometry3d* T) const {
-    if (odom_.empty() || t < odom_.front().stamp || t > odom_.back().stamp) return false;
-    for (std::size_t i = 1; i < odom_.size(); ++i) {
-      if (odom_[i].stamp >= t) {
-        const auto& a = odom_[i - 1];
-        const auto& b = odom_[i];
-        const double f = b.stamp > a.stamp ? (t - a.stamp) / (b.stamp - a.stamp) : 0.0;
-        const Eigen::Quaterniond qa(a.odom_T_base.linear()), qb(b.odom_T_base.linear());
-        T->setIdentity();
-        T->linear() = qa.slerp(f, qb).toRotationMatrix();
-        T->translation() =
-            a.odom_T_base.translation() + f * (b.odom_T_base.translation() - a.odom_T_base.translation());
-        return true;
-      }
-    }
-    *T = odom_.back().odom_T_base;
-    return true;
-  }
-  void drainScans() {
-    while (!scans_.empty()) {
-      const sim::SimScan& s = scans_.front();
-      const double t0 = s.scan.stamp;
-      const double t1 = t0 + s.scan.time_increment * double(std::max<std::size_t>(1, s.scan.ranges.size()) - 1);
-      Eigen::Isometry3d b0, b1;
-      if (odom_.empty() || odom_.back().stamp < t1) return;  // wait for odometry
-      if (!poseAt(t0, &b0) || !poseAt(t1, &b1)) {
-        scans_.pop_front();  // before the first odometry: unusable
-        continue;
-      }
-      const Eigen::Isometry3d laser = base_T_tilt_ * sim::tiltToLaser(s.tilt);
-      const std::uint64_t before = asm_->stats().scans_accepted;
-      Sweep sw;
-      const bool done = asm_->addScan(s.scan, b0 * laser, b1 * laser, s.tilt, &sw);
-      if (done) onSweep(sw);
-      if (asm_->stats().scans_accepted > before) truth_.push_back(s.truth_material);
-      scans_.pop_front();
-    }
-  }
-  void onSweep(const Sweep& sw) {
-    // Sweep rows are the oldest accepted scan lines not yet in a sweep.
-    std::vector<uint32_t> tags(sw.points.size(), 0u);
-    for (uint32_t r = 0; r < sw.scans && !truth_.empty(); ++r) {
-      const auto& m = truth_.front();
-      for (uint32_t b = 0; b < sw.beams && b < m.size(); ++b)
-        tags[std::size_t(r) * sw.beams + b] = uint32_t(m[b]);
-      truth_.pop_front();
-    }
-    pipe_->addSweep(sw, &tags);
-  }
-
-  LabellingPipeline* pipe_;
-  SweepAssembler* asm_;
-  std::vector<LabelledSample>* out_;
-  VibrationLabeller::Output cb_;
-  Eigen::Isometry3d base_T_tilt_ = Eigen::Isometry3d::Identity();
-  std::deque<sim::SimOdom> odom_;
-  std::deque<sim::SimScan> scans_;
-  std::deque<std::vector<Material>> truth_;
 };
 
 std::string strip(const std::string& t) { return !t.empty() && t[0] == '/' ? t.substr(1) : t; }
@@ -231,23 +136,12 @@ int main(int argc, char** argv) {
       return 1;
     }
   } else if (sim_mode) {
-    VibrationFeatureConfig f;
-    if (!f.load(findPackageFile("config/vibration_paper.yaml"), &err)) {
-      std::cerr << "label_bag: " << err << "\n";
-      return 1;
-    }
-    VibrationDataset d;
-    for (std::uint64_t s : {std::uint64_t(seed) + 1, std::uint64_t(seed) + 2}) {
-      std::fprintf(stderr, "training the vibration classifier on vibration seed %llu\n",
-                   (unsigned long long)s);
-      if (!simulateVibrationDataset("vibration", s, f, &d, nullptr, &err)) {
-        std::cerr << "label_bag: " << err << "\n";
-        return 1;
-      }
-    }
+    std::fprintf(stderr, "training the vibration classifier on vibration seeds %lld, %lld\n",
+                 seed + 1, seed + 2);
     SvmTrainConfig svm;
     svm.log2_step = 2;
-    model = VibrationClassifier::train(f, d.X, d.y, svm, nullptr, &err);
+    model = trainSimulatedVibrationClassifier({std::uint64_t(seed) + 1, std::uint64_t(seed) + 2},
+                                              "", svm, nullptr, &err);
     if (!model) {
       std::cerr << "label_bag: " << err << "\n";
       return 1;
@@ -265,37 +159,30 @@ int main(int argc, char** argv) {
   VibrationStreamStats wst;
   SweepAssemblerStats ast;
 
+  std::vector<Material> truth;
   if (sim_mode) {
-    sim::SimConfig cfg;
-    cfg.scenario = scenario;
-    cfg.seed = std::uint64_t(seed);
-    cfg.duration = duration;
-    sim::Simulator simulator(cfg);
-    if (!simulator.init(&err)) {
+    SelfSupervisedSetConfig sc;
+    sc.sim.scenario = scenario;
+    sc.sim.seed = std::uint64_t(seed);
+    sc.sim.duration = duration;
+    sc.sim.assembler.distance_per_sweep = 1.0;  // fixed-tilt platforms: a sweep per metre
+    sc.labeller = lc;
+    sc.sim.progress = [&bar](double t, double total) { bar.update(t, total); };
+    // An explicit footprint replaces the platform's (the other dimension: the default).
+    sc.footprint_from_platform = wheel_track <= 0 && wheelbase < 0;
+    if (wheel_track > 0) sc.labeller.wheel_track = wheel_track;
+    if (wheelbase >= 0) sc.labeller.wheelbase = wheelbase;
+    SelfSupervisedSet set;
+    if (!simulateSelfSupervisedSet(sc, model, &set, nullptr, &err)) {
       std::cerr << "label_bag: " << err << "\n";
-      return 1;
+      return err.find("config") != std::string::npos ? 2 : 1;
     }
-    lc.wheel_track = wheel_track > 0 ? wheel_track : simulator.platform().wheel_track;
-    lc.wheelbase = wheelbase >= 0 ? wheelbase : simulator.platform().wheelbase;
-    SweepAssemblerConfig ac;
-    ac.mode = simulator.platform().tilt_mode;
-    if (ac.mode == "fixed") ac.distance_per_sweep = 1.0;
-    if (!lc.validate(&err) || !ac.validate(&err)) {
-      std::cerr << "label_bag: " << err << "\n";
-      return 2;
-    }
-    LabellingPipeline pipe(model, lc);
-    SweepAssembler assembler(ac);
-    LabelSink sink(&pipe, &assembler, &samples);
-    if (!simulator.run(sink, [&bar](double t, double total) { bar.update(t, total); }, &err)) {
-      std::cerr << "\nlabel_bag: " << err << "\n";
-      return 1;
-    }
-    sink.finish();
     bar.done();
-    lst = pipe.labellerStats();
-    wst = pipe.windowStats();
-    ast = assembler.stats();
+    samples.swap(set.samples);
+    truth.swap(set.truth);
+    lst = set.labeller;
+    wst = set.windows;
+    ast.sweeps_emitted = set.sweeps.sweeps;
   } else {
     // Bag mode: tf from /tf and /tf_static, laser pose = fixed <- laser frame at each beam.
     rosbag::Bag bag;
@@ -427,10 +314,10 @@ int main(int argc, char** argv) {
   std::size_t agree = 0, joints_street = 0;
   std::map<std::pair<int, int>, std::size_t> confusion;  // (label, material) of disagreements
   for (const auto& s : samples) {
-    const Material m = Material(s.tag);
+    const Material m = s.tag < truth.size() ? truth[s.tag] : Material::None;
     const bool ok = s.sample.label == 1 ? isVegetation(m) : isStreet(m);
     agree += ok;
-    if (!ok) ++confusion[{s.sample.label, int(s.tag)}];
+    if (!ok) ++confusion[{s.sample.label, int(m)}];
     // Grass in the joints of a tiled path the wheels roll over: the vibration (rightly) says
     // paved, the beam hit grass. Counted separately; see docs/vibration.md.
     if (!ok && s.sample.label == 0 && m == Material::TileJointGrass) ++joints_street;

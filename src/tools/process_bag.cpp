@@ -432,6 +432,8 @@ int main(int argc, char** argv) {
   if (classifier) {
     std::printf("points_classified_by_model: %llu\npoints_vegetation: %llu\n",
                 (unsigned long long)rstats.classified, (unsigned long long)rstats.vegetation);
+    std::printf("points_outside_training_coverage: %llu\n",
+                (unsigned long long)rstats.uncovered);
   }
   if (bad_clouds) std::printf("clouds_not_converted: %llu\n", (unsigned long long)bad_clouds);
   if (!output.empty())

@@ -22,14 +22,18 @@ void usage() {
       "usage: train_remission --input SET.csv --output PREFIX [--sensor NAME]\n"
       "         [--mounting NAME] [--max-range M] [--min-probability P] [--threads N]\n"
       "         [--search-samples N] [--train-samples N] [--seed N] [--coarse]\n"
-      "         [--log2-l MIN:MAX] [--log2-c MIN:MAX]\n"
+      "         [--log2-l MIN:MAX] [--log2-c MIN:MAX] [--coverage-bins R,I,M]\n"
+      "         [--coverage-min-samples N]\n"
       "  SET.csv: header naming at least range,incidence,remission,label (1 = vegetation)\n"
       "  --max-range M        train only on points closer than M m (default 5.0)\n"
       "  --min-probability P  skip samples whose labeller confidence is below P (0)\n"
       "  --search-samples N   stratified subsample for the grid search (3000, 0 = all)\n"
       "  --train-samples N    stratified subsample for the final model (20000, 0 = all)\n"
       "  --coarse             log2 step 2 instead of the paper's full grid\n"
-      "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n");
+      "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n"
+      "  --coverage-bins R,I,M     bins of the training-coverage mask over the feature box\n"
+      "                            (default 16,12,24); points in bins with fewer than\n"
+      "  --coverage-min-samples N  N training samples (default 3; 0 = no mask) get p = prior\n");
 }
 }  // namespace
 
@@ -38,6 +42,7 @@ int main(int argc, char** argv) {
   double max_range = 5.0, min_probability = 0.0;
   SvmTrainConfig tc;
   tc.max_train_samples = 20000;
+  RemissionCoverageConfig cc;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
@@ -63,6 +68,14 @@ int main(int argc, char** argv) {
       tc.seed = vegetation_nav::tools::argUint(next());
     else if (a == "--coarse")
       tc.log2_step = 2;
+    else if (a == "--coverage-bins") {
+      const std::string v = next();
+      if (std::sscanf(v.c_str(), "%d,%d,%d", &cc.bins[0], &cc.bins[1], &cc.bins[2]) != 3) {
+        std::fprintf(stderr, "train_remission: --coverage-bins wants R,I,M\n");
+        return 2;
+      }
+    } else if (a == "--coverage-min-samples")
+      cc.min_samples = vegetation_nav::tools::argInt(next());
     else if (a == "--log2-l" || a == "--log2-c") {
       const std::string v = next();
       int lo = 0, hi = 0;
@@ -90,6 +103,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::string err;
+  if (!cc.validate(&err)) {
+    std::fprintf(stderr, "train_remission: %s\n", err.c_str());
+    return 2;
+  }
   std::vector<TrainingSample> samples;
   if (!readTrainingSetCsv(input, &samples, &err)) {
     std::fprintf(stderr, "train_remission: %s\n", err.c_str());
@@ -127,7 +144,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "train_remission: %s\n", err.c_str());
     return 1;
   }
-  auto md = RemissionClassifier::modelMetadata(sensor, mounting, max_range);
+  const RemissionCoverage coverage = RemissionCoverage::forModel(*svm, X, cc);
+  auto md = RemissionClassifier::modelMetadata(sensor, mounting, max_range, &coverage);
   md["training_set"] = input;
   if (!svm->save(output, md, &err)) {
     std::fprintf(stderr, "train_remission: %s\n", err.c_str());
@@ -137,6 +155,9 @@ int main(int argc, char** argv) {
               svm->cvAccuracy());
   std::printf("support_vectors: %zu\ntraining_samples: %zu\nplatt_a: %.6g\nplatt_b: %.6g\n",
               svm->supportVectors(), svm->trainingSamples(), svm->plattA(), svm->plattB());
+  std::printf("coverage_bins: %d,%d,%d\ncoverage_min_samples: %d\ncoverage_occupied_share: %.4f\n",
+              coverage.bins[0], coverage.bins[1], coverage.bins[2], coverage.min_samples,
+              coverage.occupiedShare());
   std::printf("platt_sign_disagreements: %zu\nmodel: %s.model\nmeta: %s.meta\n",
               svm->plattSignDisagreements(), output.c_str(), output.c_str());
   return 0;

@@ -164,6 +164,48 @@ TEST(Svm, DeterministicForSeed) {
   EXPECT_EQ(a->cvAccuracy(), b->cvAccuracy());
 }
 
+TEST(Svm, TiesInCvAccuracyGoToTheLowestLogLoss) {
+  // Well separated classes: many grid points reach 100 % CV accuracy.
+  std::vector<std::vector<double>> X;
+  std::vector<int> y;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  while (X.size() < 300) {
+    const double a = u(rng), b = u(rng);
+    if (std::fabs(a - 0.5) < 0.15) continue;
+    X.push_back({a, b});
+    y.push_back(a > 0.5 ? 1 : 0);
+  }
+  SvmTrainConfig c = smallGrid();
+  std::string err;
+  auto best = SvmClassifier::train(X, y, c, nullptr, &err);
+  ASSERT_TRUE(best) << err;
+  ASSERT_EQ(best->cvAccuracy(), 1.0);
+  ASSERT_TRUE(std::isfinite(best->cvLogLoss()));
+  EXPECT_GT(best->cvLogLoss(), 0.0);
+  std::size_t tied = 0;
+  for (const SvmGridPoint& g : best->grid()) {
+    if (g.cv_accuracy != 1.0) continue;
+    ++tied;
+    // The same search restricted to this grid point alone: its log-loss is no better.
+    SvmTrainConfig one = c;
+    one.log2_l_min = one.log2_l_max = static_cast<int>(g.log2_l);
+    one.log2_c_min = one.log2_c_max = static_cast<int>(g.log2_c);
+    auto other = SvmClassifier::train(X, y, one, nullptr, &err);
+    ASSERT_TRUE(other) << err;
+    EXPECT_GE(other->cvLogLoss(), best->cvLogLoss()) << g.log2_l << " " << g.log2_c;
+  }
+  EXPECT_GT(tied, 3u);  // the test is about ties
+  // The log-loss is kept with the model.
+  const std::string prefix = tmpPrefix("logloss");
+  ASSERT_TRUE(best->save(prefix, {}, &err)) << err;
+  auto loaded = SvmClassifier::load(prefix, &err);
+  ASSERT_TRUE(loaded) << err;
+  EXPECT_NEAR(loaded->cvLogLoss(), best->cvLogLoss(), 1e-12);
+  std::remove((prefix + ".model").c_str());
+  std::remove((prefix + ".meta").c_str());
+}
+
 TEST(Svm, RejectsBadTrainingInput) {
   std::string err;
   EXPECT_FALSE(SvmClassifier::train({}, {}, smallGrid(), nullptr, &err));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vegetation_nav/core/material.hpp"
+#include "vegetation_nav/core/sim/sim_events.hpp"
 #include "vegetation_nav/core/sweep.hpp"
 #include "vegetation_nav/core/sweep_assembler.hpp"
 
@@ -20,12 +21,19 @@ struct SimSweepConfig {
   double duration = 0.0;           ///< [s] 0 = the whole scenario
   std::size_t max_sweeps = 0;      ///< stop handing out sweeps after this many (0 = all)
   SweepAssemblerConfig assembler;  ///< mode follows the platform's tilt mode
+  /// Optional taps on the raw streams, called in stamp order (a stream's odometry reaches
+  /// on_odom before the sweeps it completes reach the sweep callback).
+  std::function<void(const sim::SimPlatformInfo&)> on_platform;
+  std::function<void(const sim::SimImu&)> on_imu;
+  std::function<void(const sim::SimOdom&)> on_odom;
+  std::function<void(double sim_t, double total)> progress;  ///< about once per sim second
 };
 
 struct SimSweepInfo {
   std::string sensor;    ///< sensor config name
   std::string platform;  ///< platform name
   std::string tilt_mode;
+  double wheel_track = 0.0, wheelbase = 0.0;      ///< [m] platform footprint
   double angle_min = 0.0, angle_increment = 0.0;  ///< [rad] of the scan lines
   uint64_t scans = 0, sweeps = 0;
   uint64_t sweeps_misaligned = 0;  ///< sweeps whose rows could not be matched to truth (dropped)

@@ -89,6 +89,9 @@ class SvmClassifier {
   double gamma() const;  ///< 1 / (2 l^2) in scaled units
   std::size_t dims() const;
   double cvAccuracy() const;
+  /// Mean out-of-fold log-loss [nats] of the Platt probabilities at the chosen grid point
+  /// (the tie-break among grid points of equal CV accuracy); NaN if the model file lacks it.
+  double cvLogLoss() const;
   double log2L() const;
   double log2C() const;
   double plattA() const;

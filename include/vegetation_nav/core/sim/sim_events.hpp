@@ -61,6 +61,7 @@ struct SimPlatformInfo {
   Eigen::Isometry3d base_T_tilt = Eigen::Isometry3d::Identity();  ///< PTU mount
   Eigen::Isometry3d base_T_imu = Eigen::Isometry3d::Identity();
   double wheel_track = 0.0;  ///< [m]
+  double wheelbase = 0.0;    ///< [m] front-rear axle distance
   std::string tilt_mode;     ///< "nodding" or "fixed"
 };
 
