@@ -2,19 +2,18 @@
 // per sweep in the fixed frame (see docs/sweep_assembler.md). The work is in the ROS-free
 // SweepAssembler; this file only moves messages, tf and parameters in and out.
 #include <diagnostic_updater/diagnostic_updater.h>
-#include <message_filters/subscriber.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/UInt64.h>
 #include <tf2_ros/buffer.h>
-#include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 
 #include <atomic>
 #include <boost/make_shared.hpp>
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
@@ -28,7 +27,7 @@ namespace vegetation_nav {
 class SweepAssemblerNodelet : public nodelet::Nodelet {
  public:
   // No lock here: unsubscribing waits for a running callback, which may wait for mutex_.
-  ~SweepAssemblerNodelet() override { scan_sub_.unsubscribe(); }
+  ~SweepAssemblerNodelet() override { scan_sub_.shutdown(); }
 
  private:
   void onInit() override {
@@ -40,20 +39,17 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
     debug_ptr_ = pnh.param("debug_publish_ptr", false);
     int queue = pnh.param("tf_queue_size", 100);
     if (queue < 1) queue = 100;
+    tf_queue_size_ = static_cast<std::size_t>(queue);
+    tf_wait_ = pnh.param("tf_wait", 0.5);
+    if (!(tf_wait_ >= 0.0 && tf_wait_ < 60.0)) {
+      NODELET_ERROR("SweepAssembler: tf_wait must be in [0, 60) s; using 0.5");
+      tf_wait_ = 0.5;
+    }
     const double cache = std::max(1.0, pnh.param("tf_cache_time", 30.0));
 
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(cache));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     assembler_ = std::make_unique<SweepAssembler>(config_);
-    filter_ = std::make_unique<tf2_ros::MessageFilter<sensor_msgs::LaserScan>>(
-        *tf_buffer_, config_.fixed_frame, static_cast<uint32_t>(queue), nh);
-    filter_->registerCallback(&SweepAssemblerNodelet::scanCallback, this);
-    filter_->registerFailureCallback(
-        [this](const sensor_msgs::LaserScanConstPtr& msg,
-               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
-          failureCallback(msg, reason);
-        });
-    scan_sub_.registerCallback(&SweepAssemblerNodelet::rawScanCallback, this);
 
     diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
     diag_->setHardwareID("none");
@@ -109,76 +105,105 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(sub_mutex_);
     const bool want = !lazy_ || sweep_pub_.getNumSubscribers() > 0;
     if (want && !subscribed_) {
-      scan_sub_.subscribe(getNodeHandle(), "scan", 50);
+      scan_sub_ = getNodeHandle().subscribe("scan", 50, &SweepAssemblerNodelet::rawScanCallback, this);
       subscribed_ = true;
     } else if (!want && subscribed_) {
-      scan_sub_.unsubscribe();
+      scan_sub_.shutdown();
       subscribed_ = false;
-      filter_->clear();
-    }
-  }
-
-  /// Runs before the tf filter: a bag loop must clear tf before old stamps reach it.
-  void rawScanCallback(const sensor_msgs::LaserScanConstPtr& msg) {
-    {
       std::lock_guard<std::mutex> lock(mutex_);
-      const ros::Time stamp = msg->header.stamp;
-      if (!last_raw_stamp_.isZero() && stamp < last_raw_stamp_) {
-        NODELET_WARN(
-            "SweepAssembler: time went backwards (%.3f -> %.3f s, bag loop?): "
-            "clearing tf buffer and the sweep in progress",
-            last_raw_stamp_.toSec(), stamp.toSec());
-        tf_buffer_->clear();
-        filter_->clear();
-        assembler_->reset();
-        ++time_jumps_;
-      }
-      last_raw_stamp_ = stamp;
+      pending_.clear();
     }
-    filter_->add(msg);
   }
 
-  void failureCallback(const sensor_msgs::LaserScanConstPtr& msg,
-                       tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+  /// Scans wait here, in arrival order, until tf covers them. Not tf2_ros::MessageFilter:
+  /// under the nodelet manager's multi-threaded queue it lost about 2 % of the scans silently
+  /// (a transformable-request race leaves messages stuck in its queue, ros/geometry2#538) and
+  /// delivers the others in no guaranteed order, while a sweep needs every line in order.
+  /// Waiting is measured in scan time (stamps), so bag playback at any rate behaves the same.
+  void rawScanCallback(const sensor_msgs::LaserScanConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (reason == tf2_ros::filter_failure_reasons::OutTheBack) {
-      ++tf_too_old_;
-      NODELET_WARN_THROTTLE(5.0,
-                            "SweepAssembler: scan at %.3f s is older than the tf buffer "
-                            "(%lu so far)",
-                            msg->header.stamp.toSec(), static_cast<unsigned long>(tf_too_old_));
-    } else if (reason == tf2_ros::filter_failure_reasons::EmptyFrameID) {
+    const ros::Time stamp = msg->header.stamp;
+    if (!last_raw_stamp_.isZero() && stamp < last_raw_stamp_) {
+      NODELET_WARN(
+          "SweepAssembler: time went backwards (%.3f -> %.3f s, bag loop?): "
+          "clearing tf buffer and the sweep in progress",
+          last_raw_stamp_.toSec(), stamp.toSec());
+      tf_buffer_->clear();
+      pending_.clear();
+      assembler_->reset();
+      ++time_jumps_;
+    }
+    last_raw_stamp_ = stamp;
+    ++scans_in_;
+    if (msg->header.frame_id.empty()) {
       ++tf_missing_;
       NODELET_WARN_THROTTLE(5.0, "SweepAssembler: scan without frame_id dropped");
-    } else {
+      return;
+    }
+    pending_.push_back(msg);
+    while (pending_.size() > tf_queue_size_) {
       ++tf_missing_;
       NODELET_WARN_THROTTLE(5.0,
-                            "SweepAssembler: no tf %s <- %s at %.3f s, scan dropped "
+                            "SweepAssembler: %zu scans waiting for tf %s <- %s; oldest dropped "
                             "(%lu so far)",
-                            config_.fixed_frame.c_str(), msg->header.frame_id.c_str(),
-                            msg->header.stamp.toSec(), static_cast<unsigned long>(tf_missing_));
+                            pending_.size(), config_.fixed_frame.c_str(),
+                            msg->header.frame_id.c_str(), static_cast<unsigned long>(tf_missing_));
+      pending_.pop_front();
+    }
+    drainPending();
+  }
+
+  /// Processes waiting scans in order while tf covers them (the whole line if it can, for
+  /// per-beam compensation); gives up on a scan once tf_wait of newer scan time has passed.
+  void drainPending() {
+    while (!pending_.empty()) {
+      const sensor_msgs::LaserScanConstPtr msg = pending_.front();
+      const std::string& frame = msg->header.frame_id;
+      const ros::Time t0 = msg->header.stamp;
+      const std::size_t n = msg->ranges.size();
+      const double dt = n > 1 ? msg->time_increment * static_cast<double>(n - 1) : 0.0;
+      const bool line = dt > 0.0 && std::isfinite(dt) && dt < 1.0;
+      const ros::Time t1 = line ? t0 + ros::Duration(dt) : t0;
+      const bool have_begin = tf_buffer_->canTransform(config_.fixed_frame, frame, t0);
+      const bool have_end = !line || tf_buffer_->canTransform(config_.fixed_frame, frame, t1);
+      const bool expired = (last_raw_stamp_ - t0).toSec() > tf_wait_;
+      if (have_begin && (have_end || expired)) {
+        pending_.pop_front();
+        processScan(msg, have_end && line ? &t1 : nullptr);
+        continue;
+      }
+      if (!expired) return;  // tf may still come
+      pending_.pop_front();
+      std::string why;
+      tf_buffer_->canTransform(config_.fixed_frame, frame, t0, &why);
+      if (why.find("past") != std::string::npos) {
+        ++tf_too_old_;
+        NODELET_WARN_THROTTLE(5.0,
+                              "SweepAssembler: scan at %.3f s is older than the tf buffer "
+                              "(%lu so far)",
+                              t0.toSec(), static_cast<unsigned long>(tf_too_old_));
+      } else {
+        ++tf_missing_;
+        NODELET_WARN_THROTTLE(5.0,
+                              "SweepAssembler: no tf %s <- %s at %.3f s within %.2f s, scan "
+                              "dropped (%lu so far): %s",
+                              config_.fixed_frame.c_str(), frame.c_str(), t0.toSec(), tf_wait_,
+                              static_cast<unsigned long>(tf_missing_), why.c_str());
+      }
     }
   }
 
-  void scanCallback(const sensor_msgs::LaserScanConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
+  /// One scan whose tf is available (t_end: the end of the line is covered too). mutex_ held.
+  void processScan(const sensor_msgs::LaserScanConstPtr& msg, const ros::Time* t_end) {
     const std::string& frame = msg->header.frame_id;
     Eigen::Isometry3d begin, end;
     double tilt = 0.0;
-    bool have_end = false;
+    const bool have_end = t_end != nullptr;
     try {
       begin = fromMsg(
           tf_buffer_->lookupTransform(config_.fixed_frame, frame, msg->header.stamp).transform);
-      // Per-beam compensation when tf already covers the end of the line; never waits.
-      const size_t n = msg->ranges.size();
-      const double dt = n > 1 ? msg->time_increment * static_cast<double>(n - 1) : 0.0;
-      if (dt > 0.0 && std::isfinite(dt) && dt < 1.0) {
-        const ros::Time t_end = msg->header.stamp + ros::Duration(dt);
-        if (tf_buffer_->canTransform(config_.fixed_frame, frame, t_end)) {
-          end = fromMsg(tf_buffer_->lookupTransform(config_.fixed_frame, frame, t_end).transform);
-          have_end = true;
-        }
-      }
+      if (have_end)
+        end = fromMsg(tf_buffer_->lookupTransform(config_.fixed_frame, frame, *t_end).transform);
       if (config_.mode == "nodding") {
         // Tilt = elevation of the laser's x axis in base_link (laser = tilt_link rotated
         // about y by -tilt, so positive looks up).
@@ -257,6 +282,7 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
     stat.add("mode", config_.mode);
     stat.add("fixed_frame", config_.fixed_frame);
     stat.add("subscribed", subscribed_.load());
+    stat.add("scans_in", scans_in_);
     stat.add("scans_received", s.scans_received);
     stat.add("scans_accepted", s.scans_accepted);
     stat.add("scans_size_mismatch", s.scans_size_mismatch);
@@ -292,13 +318,16 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<SweepAssembler> assembler_;
-  message_filters::Subscriber<sensor_msgs::LaserScan> scan_sub_;
-  std::unique_ptr<tf2_ros::MessageFilter<sensor_msgs::LaserScan>> filter_;
+  ros::Subscriber scan_sub_;
+  std::deque<sensor_msgs::LaserScanConstPtr> pending_;  ///< waiting for tf, arrival order
+  std::size_t tf_queue_size_ = 100;
+  double tf_wait_ = 0.5;  ///< [s] of scan time a scan may wait for tf
   std::atomic<bool> subscribed_{false};
   ros::Publisher sweep_pub_, debug_pub_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
   ros::Timer diag_timer_;
   ros::Time last_raw_stamp_;
+  uint64_t scans_in_ = 0;  ///< scans that reached the nodelet (before waiting for tf)
   Sweep sweep_;
   uint64_t tf_missing_ = 0, tf_too_old_ = 0, time_jumps_ = 0, last_problems_ = 0;
   uint64_t last_sweep_points_ = 0;

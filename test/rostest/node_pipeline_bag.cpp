@@ -6,6 +6,7 @@
 // loaded into the pipeline's manager, the seed-12 bag is played here (/clock, /tf,
 // /tf_static, /scan; /truth/material is kept by this node only) and the sweeps and the
 // classified clouds are checked against the bag and its truth.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <limits.h>
 #include <nodelet/NodeletLoad.h>
@@ -53,6 +54,15 @@ int run(const std::string& cmd) {
     ADD_FAILURE() << "command failed (" << rc << "): " << cmd << "\n" << log;
   }
   return rc;
+}
+
+// The newest diagnostics key/values of each status whose name mentions the assembler.
+std::map<std::string, std::string> g_assembler_diag;
+void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  for (const auto& st : m->status)
+    if (st.name.find("sweep_assembler") != std::string::npos)
+      for (const auto& kv : st.values) g_assembler_diag[kv.key] = kv.value;
 }
 
 void onSweep(const sensor_msgs::PointCloud2::ConstPtr& m) {
@@ -117,6 +127,7 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
 
   ros::Subscriber s1 = nh.subscribe("/sweep", 50, onSweep);
   ros::Subscriber s2 = nh.subscribe("/classified", 50, onClassified);
+  ros::Subscriber s3 = nh.subscribe("/diagnostics", 50, onDiagnostics);
   ros::Publisher clock = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
   ros::Publisher tf = nh.advertise<tf2_msgs::TFMessage>("/tf", 1000);
   ros::Publisher tf_static = nh.advertise<tf2_msgs::TFMessage>("/tf_static", 10, true);
@@ -290,6 +301,19 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
       "pipeline_label_agreement: %.4f\n",
       g_sweeps.size(), reversals, aligned_sweeps, skipped_scans, judged, agreement);
   EXPECT_GT(agreement, 0.95);
+  // Every scan that reached the SweepAssembler went into a sweep, in order (a few may still
+  // wait for tf at the end of the bag): its tf wait queue must lose none (tf2_ros's
+  // MessageFilter lost 0.5-2.4 % here) and the rows must follow the played scans.
+  ASSERT_TRUE(g_assembler_diag.count("scans_in")) << "no SweepAssembler diagnostics received";
+  const long scans_in = std::stol(g_assembler_diag["scans_in"]);
+  const long scans_received = std::stol(g_assembler_diag["scans_received"]);
+  std::printf("pipeline_scans_played: %zu\npipeline_scans_in: %ld\npipeline_scans_assembled: %ld\n",
+              scan_stamps.size(), scans_in, scans_received);
+  EXPECT_EQ(g_assembler_diag["tf_missing"], "0");
+  EXPECT_EQ(g_assembler_diag["tf_too_old"], "0");
+  EXPECT_GE(scans_received, scans_in - 3);
+  EXPECT_GT(scans_in, long(scan_stamps.size() * 9 / 10));
+  EXPECT_LE(skipped_scans, size_t(scans_in - scans_received) + size_t(long(scan_stamps.size()) - scans_in));
 }
 
 }  // namespace
