@@ -126,10 +126,16 @@ int main(int argc, char** argv) {
     const int nr = 300, nm = 800;
     for (int ir = 0; ir < nr; ++ir) {
       const double r = b.min[0] + (b.max[0] - b.min[0]) * ir / (nr - 1);
-      double prev = clf.probabilityExact(r, a, b.min[2]);
+      // The SVM's own boundary: the coverage mask's prior (0.5) would add edges of its own.
+      const SvmClassifier& svm = *clf.svm();
+      auto prob = [&](double m) {
+        const double x[3] = {r, a, m};
+        return svm.probability(x);
+      };
+      double prev = prob(b.min[2]);
       for (int im = 1; im < nm; ++im) {
         const double m = b.min[2] + (b.max[2] - b.min[2]) * im / (nm - 1);
-        const double p = clf.probabilityExact(r, a, m);
+        const double p = prob(m);
         if ((p >= 0.5) != (prev >= 0.5)) out << r << " " << m << "\n";
         prev = p;
       }
