@@ -32,6 +32,21 @@ void makeSet(std::size_t n, std::uint64_t seed, std::vector<std::vector<double>>
   }
 }
 
+/// One scan line of n valid points, all at (range, incidence, remission).
+Sweep uniformSweep(uint32_t n, float range, float incidence, float remission) {
+  Sweep sw;
+  sw.scans = 1;
+  sw.beams = n;
+  sw.points.resize(n);
+  for (auto& p : sw.points) {
+    p.x = p.y = p.z = 0.0f;
+    p.range = range;
+    p.incidence = incidence;
+    p.remission = remission;
+  }
+  return sw;
+}
+
 std::shared_ptr<const SvmClassifier> trainModel() {
   static std::shared_ptr<const SvmClassifier> model;
   if (model) return model;
@@ -126,16 +141,7 @@ TEST(RemissionClassifier, GatesGivePriorAndAreCounted) {
   EXPECT_DOUBLE_EQ(clf.probabilityExact(2.0, -1.0, 3000, &o), 0.3);
   EXPECT_EQ(o, RemissionOutcome::OutsideBox);
 
-  Sweep sw;
-  sw.scans = 1;
-  sw.beams = 5;
-  sw.points.resize(5);
-  for (auto& p : sw.points) {
-    p.x = p.y = p.z = 0.0f;
-    p.range = 2.0f;
-    p.incidence = 0.3f;
-    p.remission = 3500.0f;
-  }
+  Sweep sw = uniformSweep(5, 2.0f, 0.3f, 3500.0f);
   sw.points[1].x = NAN;
   sw.points[2].range = 9.0f;
   sw.points[3].remission = 1e7f;
@@ -332,16 +338,7 @@ TEST(RemissionClassifier, PointsOutsideTrainingCoverageGetThePrior) {
     EXPECT_EQ(o, RemissionOutcome::Uncovered) << lut;
     EXPECT_DOUBLE_EQ(far, 0.45) << lut;
   }
-  Sweep sw;
-  sw.scans = 1;
-  sw.beams = 2;
-  sw.points.resize(2);
-  for (auto& p : sw.points) {
-    p.x = p.y = p.z = 0.0f;
-    p.incidence = 0.7f;
-    p.remission = 2000.0f;
-  }
-  sw.points[0].range = 1.5f;
+  Sweep sw = uniformSweep(2, 1.5f, 0.7f, 2000.0f);
   sw.points[1].range = 4.0f;
   std::vector<float> p;
   RemissionStats st;
