@@ -1,5 +1,7 @@
 #include "vegetation_nav/core/selfsup_dataset.hpp"
 
+#include <limits>
+
 #include "vegetation_nav/core/vibration_dataset.hpp"
 
 namespace vegetation_nav {
@@ -60,20 +62,25 @@ bool simulateSelfSupervisedSet(const SelfSupervisedSetConfig& config,
     if (pipe) pipe->addOdom(o.stamp, o.odom_T_base, o.v, o.w, emit);
   };
   std::vector<uint32_t> tags;
+  bool ids_exhausted = false;
   const auto sweep_cb = [&](const Sweep& sw, const std::vector<Material>& truth) {
-    if (!pipe) return;
+    if (!pipe || ids_exhausted) return;
     const uint64_t first = out->truth.size();
+    if (first + sw.points.size() > std::numeric_limits<uint32_t>::max()) {
+      ids_exhausted = true;  // point ids are 32-bit tags
+      return;
+    }
     tags.resize(sw.points.size());
     for (std::size_t k = 0; k < tags.size(); ++k) tags[k] = static_cast<uint32_t>(first + k);
     out->truth.insert(out->truth.end(), truth.begin(), truth.end());
     if (on_sweep) on_sweep(sw, truth, first);
     pipe->addSweep(sw, &tags);
   };
-  if (out->truth.size() > 0xF0000000ull) {
-    if (err) *err = "too many points for 32-bit point ids";
+  if (!simulateSweeps(sc, sweep_cb, &out->sweeps, err)) return false;
+  if (ids_exhausted) {
+    if (err) *err = "more than 2^32 sweep points in one set (32-bit point ids)";
     return false;
   }
-  if (!simulateSweeps(sc, sweep_cb, &out->sweeps, err)) return false;
   if (!pipe) {
     if (err) *err = "the simulator reported no platform";
     return false;

@@ -135,7 +135,7 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
     }
     last_raw_stamp_ = stamp;
     ++scans_in_;
-    if (msg->header.frame_id.empty()) {
+    if (tfFrame(*msg).empty()) {
       ++tf_missing_;
       NODELET_WARN_THROTTLE(5.0, "SweepAssembler: scan without frame_id dropped");
       return;
@@ -153,12 +153,18 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
     drainPending();
   }
 
+  /// tf2 refuses frame ids with a leading slash (tf1 style, still in old bags).
+  static std::string tfFrame(const sensor_msgs::LaserScan& m) {
+    const std::string& f = m.header.frame_id;
+    return !f.empty() && f[0] == '/' ? f.substr(1) : f;
+  }
+
   /// Processes waiting scans in order while tf covers them (the whole line if it can, for
   /// per-beam compensation); gives up on a scan once tf_wait of newer scan time has passed.
   void drainPending() {
     while (!pending_.empty()) {
       const sensor_msgs::LaserScanConstPtr msg = pending_.front();
-      const std::string& frame = msg->header.frame_id;
+      const std::string frame = tfFrame(*msg);
       const ros::Time t0 = msg->header.stamp;
       const std::size_t n = msg->ranges.size();
       const double dt = n > 1 ? msg->time_increment * static_cast<double>(n - 1) : 0.0;
@@ -195,7 +201,7 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
 
   /// One scan whose tf is available (t_end: the end of the line is covered too). mutex_ held.
   void processScan(const sensor_msgs::LaserScanConstPtr& msg, const ros::Time* t_end) {
-    const std::string& frame = msg->header.frame_id;
+    const std::string frame = tfFrame(*msg);
     Eigen::Isometry3d begin, end;
     double tilt = 0.0;
     const bool have_end = t_end != nullptr;

@@ -134,6 +134,17 @@ TEST(SweepAssemblerNodelet, NoddingSweepsOnAMovingRobot) {
         bad.angle_increment = 0.f;
         scan_pub.publish(bad);
       }
+      if (next_scan == 50) {
+        // A frame tf never hears of: waits tf_wait (0.5 s of scan time), then dropped and
+        // counted, without holding up the lines behind it for good.
+        sensor_msgs::LaserScan ghost = castScan(t0 + ros::Duration(ts + 0.001), ts);
+        ghost.header.frame_id = "ghost_laser";
+        scan_pub.publish(ghost);
+        // tf1-style frame id with a leading slash: the same laser, assembled normally.
+        sensor_msgs::LaserScan slash = castScan(t0 + ros::Duration(ts + 0.002), ts + 0.002);
+        slash.header.frame_id = "/laser";
+        scan_pub.publish(slash);
+      }
       if (next_scan == 200) {  // one line from the past: a bag loop
         scan_pub.publish(castScan(t0 - ros::Duration(50.0), ts));
       }
@@ -174,6 +185,16 @@ TEST(SweepAssemblerNodelet, NoddingSweepsOnAMovingRobot) {
   EXPECT_GE(std::stoi(g_diag["scans_size_mismatch"]), 1);
   EXPECT_GE(std::stoi(g_diag["scans_bad_increment"]), 1);
   EXPECT_GE(std::stoi(g_diag["time_backwards"]), 1);
+  // Every scan is accounted for: assembled, or dropped and counted (a few may still wait for
+  // tf at the end). Dropped for tf: the ghost frame and the line from the past (whose reset
+  // also costs the next lines their tf: tf_too_old). A dropped "/laser" line would be a third.
+  const int in = std::stoi(g_diag["scans_in"]), received = std::stoi(g_diag["scans_received"]);
+  const int missing = std::stoi(g_diag["tf_missing"]), too_old = std::stoi(g_diag["tf_too_old"]);
+  EXPECT_GE(missing, 1);
+  EXPECT_LE(missing, 2);
+  EXPECT_LE(too_old, 10);
+  EXPECT_GE(received + missing + too_old, in - 3);
+  EXPECT_LE(received + missing + too_old, in);
   EXPECT_GE(std::stoi(g_diag["sweeps_emitted"]), 2);
 }
 
