@@ -7,7 +7,8 @@
   <arg name="sweep" default="sweep" doc="Input topic: organized sweep cloud (fields x y z remission range incidence beam scan)"/>
   <arg name="classified" default="classified" doc="Output topic: the sweep plus FLOAT32 p_vegetation"/>
   <arg name="max_range" default="5.0" doc="[m] only closer points are classified (paper: 5.0 m); others get p = prior"/>
-  <arg name="prior" default="0.5" doc="p_vegetation of points without evidence (beyond max_range, outside the trained feature box, invalid)"/>
+  <arg name="prior" default="0.5" doc="p_vegetation of points without evidence (beyond max_range, outside the trained feature box or training coverage, invalid)"/>
+  <arg name="use_coverage" default="true" doc="true = points where the training set had no samples (the model's coverage mask) get the prior; false = trust the SVM everywhere in the box"/>
   <arg name="use_lut" default="true" doc="true = lookup table with trilinear interpolation; false = exact libsvm per point (slow)"/>
   <arg name="lazy" default="true" doc="Subscribe to the sweep only while classified has subscribers"/>
 
@@ -20,6 +21,7 @@
     <param name="max_range" value="$(arg max_range)"/>
     <param name="prior" value="$(arg prior)"/>
     <param name="use_lut" value="$(arg use_lut)"/>
+    <param name="use_coverage" value="$(arg use_coverage)"/>
     <param name="lazy" value="$(arg lazy)"/>
   </node>
 </launch>

@@ -256,7 +256,8 @@ bool RemissionClassifier::load(const std::string& prefix, std::string* err) {
     return false;
   }
   RemissionCoverage coverage;
-  if (!RemissionCoverage::fromMetadata(md, &coverage, &why) || !install(svm, md, coverage, &why)) {
+  if (!RemissionCoverage::fromMetadata(md, &coverage, &why) ||
+      !install(svm, md, config_.use_coverage ? coverage : RemissionCoverage(), &why)) {
     setErr(err, "remission model '" + prefix + "': " + why);
     return false;
   }
@@ -269,7 +270,7 @@ bool RemissionClassifier::setModel(std::shared_ptr<const SvmClassifier> svm, std
     setErr(err, "null model");
     return false;
   }
-  return install(svm, {}, coverage ? *coverage : RemissionCoverage(), err);
+  return install(svm, {}, coverage && config_.use_coverage ? *coverage : RemissionCoverage(), err);
 }
 
 bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,

@@ -8,6 +8,7 @@
 #include <sensor_msgs/PointCloud2.h>
 
 #include <boost/make_shared.hpp>
+#include <cstdio>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
@@ -33,6 +34,7 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
     pnh.param("lut_remission_nodes", c.lut_remission_nodes, c.lut_remission_nodes);
     pnh.param("lut_interpolate_logit", c.lut_interpolate_logit, c.lut_interpolate_logit);
     pnh.param("lut_threads", c.lut_threads, c.lut_threads);
+    pnh.param("use_coverage", c.use_coverage, c.use_coverage);
     lazy_ = pnh.param("lazy", true);
     std::string why;
     if (!c.validate(&why)) {
@@ -57,12 +59,20 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
         auto it = md.find(k);
         return it == md.end() ? std::string("?") : it->second;
       };
+      const RemissionCoverage& cov = classifier_->coverage();
+      char coverage[96];
+      if (cov.empty())
+        std::snprintf(coverage, sizeof(coverage), "no training-coverage mask%s",
+                      c.use_coverage ? "" : " (use_coverage: false)");
+      else
+        std::snprintf(coverage, sizeof(coverage), "training coverage %dx%dx%d (%.1f %% of bins)",
+                      cov.bins[0], cov.bins[1], cov.bins[2], 100.0 * cov.occupiedShare());
       NODELET_INFO(
           "RemissionClassifier: model %s (sensor %s, mounting %s, %zu support vectors, "
-          "CV accuracy %.4f), %s, max_range %.2f m",
+          "CV accuracy %.4f), %s, max_range %.2f m, %s",
           model_.c_str(), get("sensor").c_str(), get("mounting").c_str(),
           classifier_->svm()->supportVectors(), classifier_->svm()->cvAccuracy(),
-          c.use_lut ? "lookup table" : "exact libsvm", c.max_range);
+          c.use_lut ? "lookup table" : "exact libsvm", c.max_range, coverage);
     }
 
     diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());

@@ -358,6 +358,15 @@ TEST(RemissionClassifier, PointsOutsideTrainingCoverageGetThePrior) {
   RemissionOutcome o;
   EXPECT_DOUBLE_EQ(loaded.probability(4.0, 0.7, 2000.0, &o), 0.45);
   EXPECT_EQ(o, RemissionOutcome::Uncovered);
+  // use_coverage: false ignores the mask (the SVM is trusted everywhere in the box).
+  RemissionClassifierConfig trusting = c;
+  trusting.use_coverage = false;
+  RemissionClassifier everywhere(trusting);
+  ASSERT_TRUE(everywhere.load(prefix, &err)) << err;
+  EXPECT_TRUE(everywhere.coverage().empty());
+  EXPECT_NEAR(everywhere.probability(4.0, 0.7, 2000.0, &o), plain.probabilityExact(4.0, 0.7, 2000.0),
+              0.05);
+  EXPECT_EQ(o, RemissionOutcome::Classified);
   // A model whose coverage keys are corrupt is refused (and the previous model kept).
   {
     std::ifstream in(prefix + ".meta");

@@ -28,6 +28,9 @@ struct RemissionClassifierConfig {
   /// P = sigmoid(interpolated logit): smaller error where P saturates, about half the speed.
   bool lut_interpolate_logit = false;
   int lut_threads = 2;  ///< threads used to build the table at load
+  /// true: points where the model's training data had no samples (its coverage mask, if the
+  /// model carries one) get the prior. false: the SVM is trusted everywhere in the box.
+  bool use_coverage = true;
   bool validate(std::string* why) const;
 };
 
