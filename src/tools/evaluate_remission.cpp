@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
       std::stringstream ss(next());
       std::string tok;
       while (std::getline(ss, tok, ','))
-        train_seeds.push_back(std::strtoull(tok.c_str(), nullptr, 10));
+        train_seeds.push_back(vegetation_nav::tools::argUint(tok.c_str()));
     } else if (a == "--vibration-seeds") {
       std::stringstream ss(next());
       std::string tok;

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     std::stringstream ss(train_arg);
     std::string e;
     while (std::getline(ss, e, ','))
-      if (!e.empty()) train_seeds.push_back(std::strtoull(e.c_str(), nullptr, 10));
+      if (!e.empty()) train_seeds.push_back(vegetation_nav::tools::argUint(e.c_str()));
   }
   for (auto s : train_seeds) {
     if (s == std::uint64_t(seed)) {

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     std::stringstream ss(seeds_arg);
     std::string e;
     while (std::getline(ss, e, ','))
-      if (!e.empty()) seeds.push_back(std::strtoull(e.c_str(), nullptr, 10));
+      if (!e.empty()) seeds.push_back(vegetation_nav::tools::argUint(e.c_str()));
   }
   if (seeds.empty()) {
     std::cerr << "train_vibration: --seeds is empty\n";
