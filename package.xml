@@ -29,10 +29,13 @@
   <depend>diagnostic_msgs</depend>
   <depend>rosbag</depend>
   <depend>eigen</depend>
-  <depend>liboctomap-dev</depend>
+  <!-- rosdep keys: libsvm-dev and libfftw3 are in ros/rosdistro rosdep/base.yaml; octomap and
+       ompl resolve to the ROS packages on Noetic (Debian here: liboctomap-dev, libompl-dev,
+       installed by scripts/install-deps). -->
+  <depend>octomap</depend>
   <depend>ompl</depend>
   <depend>libsvm-dev</depend>
-  <depend>libfftw3-dev</depend>
+  <depend>libfftw3</depend>
 
   <exec_depend>rviz</exec_depend>
 
