@@ -525,16 +525,7 @@ void RemissionClassifier::classify(const Sweep& sweep, std::vector<float>* p,
         break;
     }
   }
-  if (stats) {
-    stats->sweeps += local.sweeps;
-    stats->points += local.points;
-    stats->invalid += local.invalid;
-    stats->beyond_range += local.beyond_range;
-    stats->outside_box += local.outside_box;
-    stats->uncovered += local.uncovered;
-    stats->classified += local.classified;
-    stats->vegetation += local.vegetation;
-  }
+  if (stats) *stats += local;
 }
 
 }  // namespace vegetation_nav

@@ -49,14 +49,7 @@ bool simulateSelfSupervisedSet(const SelfSupervisedSetConfig& config,
     pipe.reset(new LabellingPipeline(classifier, lc));
   };
   sc.on_imu = [&](const sim::SimImu& m) {
-    if (!pipe) return;
-    VibrationImuSample s;
-    s.stamp = m.stamp;
-    for (int i = 0; i < 3; ++i) {
-      s.acc[i] = m.linear_acceleration[i];
-      s.gyro[i] = m.angular_velocity[i];
-    }
-    pipe->addImu(s, emit);
+    if (pipe) pipe->addImu(toImuSample(m), emit);
   };
   sc.on_odom = [&](const sim::SimOdom& o) {
     if (pipe) pipe->addOdom(o.stamp, o.odom_T_base, o.v, o.w, emit);

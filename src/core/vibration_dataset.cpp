@@ -18,13 +18,7 @@ class DatasetSink : public sim::SimSink {
     cb_ = [this](const VibrationWindow& w, const std::vector<double>& x) { onWindow(w, x); };
   }
   void onImu(const sim::SimImu& m) override {
-    VibrationImuSample s;
-    s.stamp = m.stamp;
-    for (int i = 0; i < 3; ++i) {
-      s.acc[i] = m.linear_acceleration[i];
-      s.gyro[i] = m.angular_velocity[i];
-    }
-    stream_.addImu(s, cb_);
+    stream_.addImu(toImuSample(m), cb_);
   }
   void onOdom(const sim::SimOdom& o) override {
     VibrationOdomSample s;

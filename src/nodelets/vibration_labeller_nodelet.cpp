@@ -102,15 +102,7 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
   void onImu(const sensor_msgs::Imu::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!pipeline_) return;
-    VibrationImuSample s;
-    s.stamp = m->header.stamp.toSec();
-    s.acc[0] = m->linear_acceleration.x;
-    s.acc[1] = m->linear_acceleration.y;
-    s.acc[2] = m->linear_acceleration.z;
-    s.gyro[0] = m->angular_velocity.x;
-    s.gyro[1] = m->angular_velocity.y;
-    s.gyro[2] = m->angular_velocity.z;
-    pipeline_->addImu(s, sink());
+    pipeline_->addImu(fromMsg(*m), sink());
     publishBatch(m->header.stamp);
   }
 

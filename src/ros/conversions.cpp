@@ -83,4 +83,30 @@ ros::Time toRosTime(double seconds) {
   return ros::Time(seconds);
 }
 
+VibrationImuSample fromMsg(const sensor_msgs::Imu& msg) {
+  VibrationImuSample s;
+  s.stamp = msg.header.stamp.toSec();
+  s.acc[0] = msg.linear_acceleration.x;
+  s.acc[1] = msg.linear_acceleration.y;
+  s.acc[2] = msg.linear_acceleration.z;
+  s.gyro[0] = msg.angular_velocity.x;
+  s.gyro[1] = msg.angular_velocity.y;
+  s.gyro[2] = msg.angular_velocity.z;
+  return s;
+}
+
+sensor_msgs::Imu toMsg(const VibrationImuSample& s, const std::string& frame_id) {
+  sensor_msgs::Imu m;
+  m.header.stamp = toRosTime(s.stamp);
+  m.header.frame_id = frame_id;
+  m.orientation_covariance[0] = -1.0;
+  m.linear_acceleration.x = s.acc[0];
+  m.linear_acceleration.y = s.acc[1];
+  m.linear_acceleration.z = s.acc[2];
+  m.angular_velocity.x = s.gyro[0];
+  m.angular_velocity.y = s.gyro[1];
+  m.angular_velocity.z = s.gyro[2];
+  return m;
+}
+
 }  // namespace vegetation_nav

@@ -278,17 +278,7 @@ int main(int argc, char** argv) {
         if (m) scans.push_back(m);
       } else if (matches(topic, imu_topic)) {
         auto m = mi.instantiate<sensor_msgs::Imu>();
-        if (m) {
-          VibrationImuSample s;
-          s.stamp = m->header.stamp.toSec();
-          s.acc[0] = m->linear_acceleration.x;
-          s.acc[1] = m->linear_acceleration.y;
-          s.acc[2] = m->linear_acceleration.z;
-          s.gyro[0] = m->angular_velocity.x;
-          s.gyro[1] = m->angular_velocity.y;
-          s.gyro[2] = m->angular_velocity.z;
-          pipe.addImu(s, cb);
-        }
+        if (m) pipe.addImu(fromMsg(*m), cb);
       } else if (matches(topic, odom_topic)) {
         auto m = mi.instantiate<nav_msgs::Odometry>();
         if (m)

@@ -47,6 +47,27 @@ TEST(Conversions, TransformRoundTrip) {
   EXPECT_TRUE(fromMsg(zero).isApprox(Eigen::Isometry3d::Identity()));
 }
 
+TEST(Conversions, ImuRoundTrip) {
+  VibrationImuSample s;
+  s.stamp = 1234.5625;
+  const double acc[3] = {0.1, -0.2, 9.81}, gyro[3] = {0.01, 0.02, -0.3};
+  for (int i = 0; i < 3; ++i) {
+    s.acc[i] = acc[i];
+    s.gyro[i] = gyro[i];
+  }
+  const sensor_msgs::Imu m = toMsg(s, "imu_link");
+  EXPECT_EQ(m.header.frame_id, "imu_link");
+  EXPECT_EQ(m.orientation_covariance[0], -1.0);
+  EXPECT_DOUBLE_EQ(m.linear_acceleration.z, 9.81);
+  EXPECT_DOUBLE_EQ(m.angular_velocity.y, 0.02);
+  const VibrationImuSample back = fromMsg(m);
+  EXPECT_NEAR(back.stamp, s.stamp, 1e-9);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(back.acc[i], acc[i]) << i;
+    EXPECT_DOUBLE_EQ(back.gyro[i], gyro[i]) << i;
+  }
+}
+
 TEST(Conversions, TimeClampsInvalid) {
   EXPECT_EQ(toRosTime(-1.0), ros::Time(0));
   EXPECT_EQ(toRosTime(std::nan("")), ros::Time(0));

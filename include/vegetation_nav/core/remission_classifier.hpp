@@ -92,6 +92,17 @@ struct RemissionStats {
   uint64_t uncovered = 0;   ///< inside the box, but where there was no training data -> prior
   uint64_t classified = 0;    ///< got a model probability
   uint64_t vegetation = 0;    ///< classified with p >= 0.5
+  RemissionStats& operator+=(const RemissionStats& o) {
+    sweeps += o.sweeps;
+    points += o.points;
+    invalid += o.invalid;
+    beyond_range += o.beyond_range;
+    outside_box += o.outside_box;
+    uncovered += o.uncovered;
+    classified += o.classified;
+    vegetation += o.vegetation;
+    return *this;
+  }
 };
 
 /// Why a point got the probability it got.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/core/sim/sim_events.hpp"
 #include "vegetation_nav/core/vibration_features.hpp"
 
 namespace vegetation_nav {
@@ -20,6 +21,17 @@ struct VibrationDataset {
   std::size_t mixed = 0;       ///< windows over more than one class (or no ground class)
   VibrationStreamStats stats;  ///< accumulated over all runs
 };
+
+/// A simulated IMU sample as the vibration features take it.
+inline VibrationImuSample toImuSample(const sim::SimImu& m) {
+  VibrationImuSample s;
+  s.stamp = m.stamp;
+  for (int i = 0; i < 3; ++i) {
+    s.acc[i] = m.linear_acceleration[i];
+    s.gyro[i] = m.angular_velocity[i];
+  }
+  return s;
+}
 
 /// Simulates `scenario` with `seed` (laser off) and appends its windows to *out.
 /// progress(sim_t, total) about once per simulated second (may be empty).

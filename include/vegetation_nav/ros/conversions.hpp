@@ -4,12 +4,14 @@
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/time.h>
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/LaserScan.h>
 
 #include <Eigen/Geometry>
 #include <string>
 
 #include "vegetation_nav/core/laser_scan.hpp"
+#include "vegetation_nav/core/vibration_features.hpp"
 
 namespace vegetation_nav {
 
@@ -22,6 +24,11 @@ Eigen::Isometry3d fromMsg(const geometry_msgs::Transform& msg);
 Eigen::Isometry3d fromMsg(const geometry_msgs::Pose& msg);
 geometry_msgs::Transform toTransformMsg(const Eigen::Isometry3d& t);
 geometry_msgs::Pose toPoseMsg(const Eigen::Isometry3d& t);
+
+/// IMU message -> the vibration features' sample (stamp, linear acceleration, angular rate).
+VibrationImuSample fromMsg(const sensor_msgs::Imu& msg);
+/// The inverse, in frame `frame_id` (orientation unknown: covariance[0] = -1, REP 145).
+sensor_msgs::Imu toMsg(const VibrationImuSample& s, const std::string& frame_id);
 
 /// [s] -> ros::Time; negative or non-finite inputs clamp to 0 (ros::Time cannot hold them).
 ros::Time toRosTime(double seconds);
