@@ -209,8 +209,12 @@ int main(int argc, char** argv) {
     else if (c > 0.5f)
       ++veg;
   }
-  const Pose2 start{sc.path.front().x, sc.path.front().y, M_PI / 2};
-  const Pose2 goal{sc.info.goal_x, sc.info.goal_y, -M_PI / 2};
+  // headings of the scripted street path (they matter for the dubins state space only)
+  const auto& sp = sc.path;
+  const Pose2 start{sp[0].x, sp[0].y, std::atan2(sp[1].y - sp[0].y, sp[1].x - sp[0].x)};
+  const size_t n = sp.size();
+  const Pose2 goal{sc.info.goal_x, sc.info.goal_y,
+                   std::atan2(sp[n - 1].y - sp[n - 2].y, sp[n - 1].x - sp[n - 2].x)};
   const double n_cells = static_cast<double>(grid.cost.size());
   std::printf("grid_cells: %d x %d\n", grid.width, grid.height);
   std::printf("grid_resolution_m: %.3f\n", grid.resolution);

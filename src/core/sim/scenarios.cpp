@@ -375,31 +375,138 @@ void buildCampus(Builder& b, Scenario* s, double v) {
   s->info.platform = "powerbot";
 }
 
-// Navigation (paper Fig. 8): the goal is 80 m ahead; the straight line crosses an
-// obstacle-free lawn, the street around it is ~134 m. The robot drives the street.
+// The navigation street's centreline: the corners of `corners` rounded with radius `r` (arcs
+// sampled every ~0.5 m).
+std::vector<Eigen::Vector2d> roundedPolyline(const std::vector<Eigen::Vector2d>& corners,
+                                             double r) {
+  std::vector<Eigen::Vector2d> out{corners.front()};
+  for (size_t i = 1; i + 1 < corners.size(); ++i) {
+    const Eigen::Vector2d d1 = (corners[i] - corners[i - 1]).normalized();
+    const Eigen::Vector2d d2 = (corners[i + 1] - corners[i]).normalized();
+    const double turn = std::atan2(d1.x() * d2.y() - d1.y() * d2.x(), d1.dot(d2));  // left > 0
+    const Eigen::Vector2d a = corners[i] - r * std::tan(0.5 * std::abs(turn)) * d1;
+    const Eigen::Vector2d c = a + (turn > 0 ? r : -r) * Eigen::Vector2d(-d1.y(), d1.x());
+    const double a0 = std::atan2(a.y() - c.y(), a.x() - c.x());
+    const int n = std::max(2, static_cast<int>(std::ceil(r * std::abs(turn) / 0.5)));
+    for (int k = 0; k <= n; ++k) {
+      const double t = a0 + turn * k / n;
+      out.push_back(c + r * Eigen::Vector2d(std::cos(t), std::sin(t)));
+    }
+  }
+  out.push_back(corners.back());
+  return out;
+}
+
+// A street along a polyline: asphalt within `half_width` of the centreline (a dashed paint
+// line on it), a curb band of `curb` m beyond; the lawn (support kCurb) stays outside.
+void streetAlong(Builder& b, const std::vector<Eigen::Vector2d>& line, double half_width,
+                 double curb) {
+  World& w = b.w;
+  const double res = w.resolution(), reach = half_width + curb;
+  Eigen::Vector2d lo = line.front(), hi = line.front();
+  for (const auto& q : line) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const int ix0 = std::max(0, static_cast<int>((lo.x() - reach - w.originX()) / res));
+  const int iy0 = std::max(0, static_cast<int>((lo.y() - reach - w.originY()) / res));
+  const int ix1 = std::min(w.sizeX() - 1, static_cast<int>((hi.x() + reach - w.originX()) / res));
+  const int iy1 = std::min(w.sizeY() - 1, static_cast<int>((hi.y() + reach - w.originY()) / res));
+  if (ix1 < ix0 || iy1 < iy0) return;
+  const int nx = ix1 - ix0 + 1, ny = iy1 - iy0 + 1;
+  // distance of each cell centre to the centreline and the arc length of its closest point
+  std::vector<float> dist(static_cast<size_t>(nx) * ny, 1e9f), arc(dist.size(), 0.f);
+  double s0 = 0.0;
+  for (size_t k = 0; k + 1 < line.size(); ++k) {
+    const Eigen::Vector2d a = line[k], d = line[k + 1] - line[k];
+    const double len = d.norm();
+    const Eigen::Vector2d slo = a.cwiseMin(line[k + 1]), shi = a.cwiseMax(line[k + 1]);
+    const int jx0 = std::max(ix0, static_cast<int>((slo.x() - reach - w.originX()) / res));
+    const int jy0 = std::max(iy0, static_cast<int>((slo.y() - reach - w.originY()) / res));
+    const int jx1 = std::min(ix1, static_cast<int>((shi.x() + reach - w.originX()) / res) + 1);
+    const int jy1 = std::min(iy1, static_cast<int>((shi.y() + reach - w.originY()) / res) + 1);
+    for (int iy = jy0; iy <= jy1; ++iy) {
+      for (int ix = jx0; ix <= jx1; ++ix) {
+        const Eigen::Vector2d q(w.originX() + (ix + 0.5) * res, w.originY() + (iy + 0.5) * res);
+        const double t = len > 0 ? std::min(1.0, std::max(0.0, (q - a).dot(d) / (len * len))) : 0.0;
+        const double e = (a + t * d - q).norm();
+        const size_t i = static_cast<size_t>(iy - iy0) * nx + (ix - ix0);
+        if (e < dist[i]) {
+          dist[i] = static_cast<float>(e);
+          arc[i] = static_cast<float>(s0 + t * len);
+        }
+      }
+    }
+    s0 += len;
+  }
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const size_t i = static_cast<size_t>(iy - iy0) * nx + (ix - ix0);
+      if (dist[i] > reach) continue;
+      if (dist[i] > half_width)
+        w.setCell(ix, iy, Material::Curb, static_cast<float>(kCurb));
+      else if (dist[i] < 0.06 && std::fmod(arc[i], 6.0) < 3.0)
+        w.setCell(ix, iy, Material::Paint, 0.f);
+      else
+        w.setCell(ix, iy, Material::Asphalt, 0.f);
+    }
+  }
+}
+
+// Distance from q to a polyline.
+double distanceToPolyline(const std::vector<Eigen::Vector2d>& line, const Eigen::Vector2d& q) {
+  double best = 1e18;
+  for (size_t k = 0; k + 1 < line.size(); ++k) {
+    const Eigen::Vector2d a = line[k], d = line[k + 1] - line[k];
+    const double l2 = d.squaredNorm();
+    const double t = l2 > 0 ? std::min(1.0, std::max(0.0, (q - a).dot(d) / l2)) : 0.0;
+    best = std::min(best, (a + t * d - q).norm());
+  }
+  return best;
+}
+
+// Navigation (paper Fig. 8): the robot starts on a 6 m street heading east, the goal is 80 m
+// straight ahead on the same street. Between them the street bends north around an
+// obstacle-free lawn (by h = 12-15 m, slopes of 35-45 degrees, corners rounded with a 10 m
+// radius) and comes back, so the straight line crosses the lawn while the street around it is
+// only ~10-15 % longer (a vegetation-aware plan can be within 1.3x of the shortest path). The
+// ground outside the street is lawn (kerbed), with trees and bushes off the straight line and
+// off the street, buildings beyond. The robot drives the street.
 void buildNavigation(Builder& b, Scenario* s, double v) {
   const double gy = b.uni(-1, 1);
-  b.lawn(-15, -30, 95, 40, kCurb, 0.05);
-  b.paved(-3, -6, 3, 30, Material::Asphalt, 0.0);
-  b.paved(-3, 24, 83, 30, Material::Asphalt, 0.0);
-  b.paved(77, -6, 83, 30, Material::Asphalt, 0.0);
-  b.dashedY(-6, 24, 0);
-  b.dashedX(3, 77, 27);
-  b.dashedY(-6, 24, 80);
-  b.paved(3, -6, 3.15, 24, Material::Curb, kCurb);
-  b.paved(-3.15, -6, -3, 30.15, Material::Curb, kCurb);
-  b.paved(3, 23.85, 77, 24, Material::Curb, kCurb);
-  b.paved(-3.15, 30, 83.15, 30.15, Material::Curb, kCurb);
-  b.paved(76.85, -6, 77, 24, Material::Curb, kCurb);
-  b.paved(83, -6, 83.15, 30.15, Material::Curb, kCurb);
-  b.scatter(10, 10, 8, 70, 20, true);
-  b.scatter(10, 10, -25, 70, -8, true);
-  b.scatter(12, 10, -25, 70, 20, false);
-  for (double x = -10; x < 90; x += 18) b.building(x, 33, x + 12, 40, b.uni(6, 12));
+  b.lawn(-15, -30, 95, 42, kCurb);
+  const double a = b.uni(6, 10), c = b.uni(6, 10), h = b.uni(20, 24);
+  const double k1 = std::tan(b.uni(45, 55) * kPi / 180), k2 = std::tan(b.uni(45, 55) * kPi / 180);
+  const std::vector<Eigen::Vector2d> corners = {
+      {-15, gy}, {a, gy}, {a + h / k1, gy + h}, {80 - c - h / k2, gy + h}, {80 - c, gy}, {95, gy}};
+  const std::vector<Eigen::Vector2d> line = roundedPolyline(corners, 10.0);
+  streetAlong(b, line, 3.0, 0.15);
+  // trees and bushes: off the straight line (obstacle-free lawn) and off the street
+  auto place = [&](int n, double x0, double y0, double x1, double y1, double clear_street,
+                   double clear_line, bool tree) {
+    for (int i = 0, tries = 0; i < n && tries < 50 * n; ++tries) {
+      const Eigen::Vector2d q(b.uni(x0, x1), b.uni(y0, y1));
+      if (distanceToPolyline(line, q) < clear_street || std::abs(q.y() - gy) < clear_line)
+        continue;
+      if (tree)
+        b.tree(q.x(), q.y());
+      else
+        b.bush(q.x(), q.y());
+      ++i;
+    }
+  };
+  place(5, a + 6, gy + 2, 80 - c - 6, gy + h, 5.5, 3.0, true);  // the lawn in between
+  place(8, -12, -22, 92, gy - 5, 5.5, 5.0, true);               // south of the street
+  place(6, -12, gy + h + 5, 92, gy + h + 8, 5.5, 5.0, true);    // north of it
+  place(12, -12, -22, 92, gy + h + 8, 5.0, 3.5, false);
+  for (double x = -10; x < 90; x += 18) {
+    b.building(x, gy + h + 9, x + 12, gy + h + 15, b.uni(6, 12));
+    b.building(x + 6, -28, x + 16, -24, b.uni(6, 12));
+  }
   auto& p = s->path;
   start(&p, 0, gy);
-  leg(&p, 0, 26.5, v, 0);
-  leg(&p, 80, 26.5, v, 0);
+  for (const auto& q : line)
+    if (q.x() > 0.5 && q.x() < 79.5) leg(&p, q.x(), q.y(), v, 0);
   leg(&p, 80, gy, v, 0);
   s->info.platform = "powerbot";
   s->info.has_goal = true;

@@ -126,8 +126,43 @@ TEST(PathFollower, StopsForLethalCellsAhead) {
   PathFollower f2(c);
   ASSERT_TRUE(f2.setPath(polyline({{0.5, 2.5}, {19, 2.5}})));
   EXPECT_EQ(f2.compute({1.5, 2.5, 0}, 0.05, &field2).state, FollowState::Following);
+  // the raw grid (what the nodelet receives) stops it the same way
+  PathFollower f3(c);
+  ASSERT_TRUE(f3.setPath(polyline({{0.5, 2.5}, {19, 2.5}})));
+  EXPECT_EQ(f3.compute({0.5, 2.5, 0}, 0.05, g).state, FollowState::Following);
+  EXPECT_EQ(f3.compute({1.5, 2.5, 0}, 0.05, g).state, FollowState::BlockedAhead);
+  EXPECT_EQ(f3.compute({1.5, 2.5, 0}, 0.05, g2).state, FollowState::Following);
   // without a map there is nothing to check
   EXPECT_EQ(f.compute({1.5, 2.5, 0}, 0.05, nullptr).state, FollowState::Following);
+}
+
+TEST(PathFollower, ANewPathIsPickedUpWhereTheRobotIsAndTheSamePathKeepsProgress) {
+  PathFollowerConfig c;
+  PathFollower f(c);
+  const std::vector<Pose2> p = polyline({{0, 0}, {20, 0}});
+  ASSERT_TRUE(f.setPath(p));
+  // the robot is already 12 m along (the planner solved while it drove): it goes on from there
+  FollowCommand k = f.compute({12.0, 0.1, 0.0}, 0.05);
+  EXPECT_EQ(k.state, FollowState::Following);
+  EXPECT_NEAR(k.distance_to_goal_m, 8.0, 0.05);
+  EXPECT_GT(k.v, 0.0);
+  // re-published (same points): progress kept, no new path counted
+  ASSERT_TRUE(f.setPath(p));
+  k = f.compute({12.5, 0.0, 0.0}, 0.05);
+  EXPECT_NEAR(k.distance_to_goal_m, 7.5, 0.05);
+  EXPECT_EQ(f.stats().paths, 1u);
+  EXPECT_EQ(f.stats().paths_unchanged, 1u);
+  // at the goal, a re-publication does not restart it
+  Unicycle u;
+  u.p = {12.5, 0.0, 0.0};
+  ASSERT_TRUE(follow(f, u, 60).reached);
+  ASSERT_TRUE(f.setPath(p));
+  EXPECT_EQ(f.compute(u.p, 0.05).state, FollowState::GoalReached);
+  // a path that passes near itself is still followed in order after the first projection
+  PathFollower g(c);
+  ASSERT_TRUE(g.setPath(polyline({{0, 0}, {10, 0}, {10, 1}, {0, 1}})));
+  EXPECT_NEAR(g.compute({0.2, 0.0, 0.0}, 0.05).distance_to_goal_m, 20.8, 0.05);
+  EXPECT_NEAR(g.compute({0.4, 0.8, 0.0}, 0.05).distance_to_goal_m, 20.6, 0.3);
 }
 
 TEST(PathFollower, BadInputStops) {
@@ -155,12 +190,17 @@ TEST(PathFollower, ClosedLoopWithTheLiveSimulatorStaysOnTheStreet) {
   sim::LiveSimulator live(cfg, sink);
   std::string err;
   ASSERT_TRUE(live.init(&err)) << err;
-  // the scenario's own street corner: north on x = 0, then east on y = 26.5
-  const double y0 = live.truth().y;
+  // the scenario's own street: its scripted path up to x = 40 m (the first bend, the slope
+  // north and the start of the raised part)
+  std::vector<Pose2> street;
+  for (const sim::Waypoint& w : live.path())
+    if (w.x <= 40.0) street.push_back({w.x, w.y, 0.0});
+  ASSERT_GE(street.size(), 5u);
+  ASSERT_GT(street.back().y - street.front().y, 15.0) << "the street does not bend north";
   PathFollowerConfig c;
   c.max_speed = 0.8;
   PathFollower f(c);
-  ASSERT_TRUE(f.setPath(polyline({{0, y0}, {0, 26.5}, {15, 26.5}})));
+  ASSERT_TRUE(f.setPath(street));
   int on_grass = 0, samples = 0;
   bool reached = false;
   const double dt = 0.1;
@@ -174,7 +214,7 @@ TEST(PathFollower, ClosedLoopWithTheLiveSimulatorStaysOnTheStreet) {
     if (isVegetation(live.world().materialAt(s.x, s.y))) ++on_grass;
   }
   ASSERT_TRUE(reached);
-  EXPECT_NEAR(live.truth().x, 15.0, 0.4);
-  EXPECT_NEAR(live.truth().y, 26.5, 0.4);
+  EXPECT_NEAR(live.truth().x, street.back().x, 0.4);
+  EXPECT_NEAR(live.truth().y, street.back().y, 0.4);
   EXPECT_EQ(on_grass, 0) << "of " << samples;
 }

@@ -83,7 +83,7 @@ double yawOf(const Eigen::Isometry3d& t) { return std::atan2(t.linear()(1, 0), t
 TEST(LiveSimulator, KnownCommandsReachTheExpectedPose) {
   RecordingSink sink;
   LiveSimulator live(navConfig(false), sink);
-  live.setStartPose(0.0, -2.0, M_PI / 2);  // on the west street, heading north
+  live.setStartPose(-8.0, -1.0, 0.0);  // on the start street, heading east
   std::string err;
   ASSERT_TRUE(live.init(&err)) << err;
   EXPECT_EQ(sink.platform, 1);
@@ -104,15 +104,15 @@ TEST(LiveSimulator, KnownCommandsReachTheExpectedPose) {
   ASSERT_TRUE(live.runUntil(16.0));
   const LiveState s = live.truth();
   EXPECT_NEAR(s.t, 16.0, 1e-9);
-  EXPECT_NEAR(s.x, 0.0, 2e-3);
-  EXPECT_NEAR(s.y, 3.0, 3e-3);
-  EXPECT_NEAR(std::remainder(s.yaw - M_PI, 2 * M_PI), 0.0, 2e-3);
+  EXPECT_NEAR(s.x, -3.0, 3e-3);
+  EXPECT_NEAR(s.y, -1.0, 2e-3);
+  EXPECT_NEAR(std::remainder(s.yaw - M_PI / 2, 2 * M_PI), 0.0, 2e-3);
   EXPECT_NEAR(s.v, 0.0, 1e-9);
   EXPECT_NEAR(s.w, 0.0, 1e-9);
   // the emitted truth agrees; odometry saw about the same motion (it drifts by design)
   const Eigen::Isometry3d& tb = sink.last_loc.map_T_base_true;
-  EXPECT_NEAR(tb.translation().x(), 0.0, 0.01);
-  EXPECT_NEAR(tb.translation().y(), 3.0, 0.01);
+  EXPECT_NEAR(tb.translation().x(), -3.0, 0.01);
+  EXPECT_NEAR(tb.translation().y(), -1.0, 0.01);
   const Eigen::Vector3d od = sink.last_odom.odom_T_base.translation();
   EXPECT_NEAR(od.norm(), 5.0, 0.3);
   EXPECT_NEAR(std::remainder(yawOf(sink.last_odom.odom_T_base) - M_PI / 2, 2 * M_PI), 0.0, 0.1);

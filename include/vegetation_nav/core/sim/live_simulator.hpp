@@ -64,6 +64,8 @@ class LiveSimulator {
   const World& world() const { return sim_.world(); }
   const PlatformConfig& platform() const { return sim_.platform(); }
   const ScenarioInfo& scenario() const { return sim_.scenario(); }
+  /// The scenario's scripted path (the street the scripted run drives; front() = its start).
+  const std::vector<Waypoint>& path() const { return sim_.path(); }
   const LaserSensorConfig& sensor() const { return sim_.sensor(); }
 
  private:
