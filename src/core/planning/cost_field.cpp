@@ -7,6 +7,27 @@
 namespace vegetation_nav {
 namespace planning {
 
+void CostModelConfig::visit(ConfigVisitor& v) {
+  v.field("vegetation_weight", &vegetation_weight, 0.0, 1e6,
+          "extra cost per metre on vegetation cost 1, in metres (10: 1 m of lawn = 11 m of street)");
+  v.field("unknown_cost", &unknown_cost, 0.0, 1e6,
+          "extra cost per metre over unknown cells (small = optimistic exploration; < vegetation_weight)");
+  v.field("robot_radius_m", &robot_radius_m, 0.0, 10.0, "[m] lethal cells are grown by this radius");
+  v.field("vegetation_inflation_m", &vegetation_inflation_m, 0.0, 10.0,
+          "[m] vegetation cost max-filtered over this radius (0 = off)");
+}
+
+void SimplifyConfig::visit(ConfigVisitor& v) {
+  v.field("random_shortcuts", &random_shortcuts, 0, 1000000,
+          "shortcut attempts between random points of the path");
+  v.field("max_failures", &max_failures, 0, 1000000,
+          "stop after this many consecutive attempts without gain");
+  std::size_t s = seed;
+  v.field("seed", &s, 0, std::numeric_limits<std::size_t>::max(),
+          "seed of the (deterministic) shortcut attempts");
+  seed = s;
+}
+
 bool CostModelConfig::validate(std::string* why) const {
   auto bad = [&](const std::string& w) {
     if (why) *why = "cost model: " + w;

@@ -39,6 +39,28 @@ const char* sourceName(PathSource s) {
   return "unknown";
 }
 
+void GlobalPlannerConfig::visit(ConfigVisitor& v) {
+  v.field("planner", &planner, plannerNames(), "OMPL planner");
+  v.field("state_space", &state_space, {"r2", "dubins"},
+          "r2: straight segments; dubins: SE(2), forward only, minimum turning radius (bitstar)");
+  v.field("turning_radius_m", &turning_radius_m, 1e-3, 1e3, "[m] dubins only");
+  cost.visit(v);
+  v.field("time_budget_s", &time_budget_s, 0.0, 3600.0, "[s] OMPL's time per solve");
+  v.field("goal_tolerance_m", &goal_tolerance_m, 0.0, 10.0, "[m] OMPL goal region");
+  v.field("range_m", &range_m, 0.0, 1e6, "[m] RRT* steering range (0 = OMPL's default)");
+  v.field("stop_at_first_solution", &stop_at_first_solution, "stop OMPL at its first exact path");
+  v.field("simplify", &simplify, "cost-aware shortcutting of the OMPL path");
+  v.nested("simplifier", &simplifier);
+  v.field("grid_fallback", &grid_fallback, "grid A* when OMPL has no exact path in time");
+  v.nested("grid", &grid);
+  std::size_t s = seed;
+  v.field("seed", &s, 0, 4294967295u, "OMPL seed (0 = from the clock)");
+  seed = static_cast<uint32_t>(s);
+  v.field("max_iterations", &max_iterations, 0, 2000000000,
+          "also stop OMPL after this many iterations (0 = off)");
+  v.field("quiet_ompl", &quiet_ompl, "OMPL log level WARN");
+}
+
 bool GlobalPlannerConfig::validate(std::string* why) const {
   auto bad = [&](const std::string& w) {
     if (why) *why = "global planner: " + w;

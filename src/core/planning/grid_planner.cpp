@@ -9,6 +9,12 @@
 namespace vegetation_nav {
 namespace planning {
 
+void GridPlannerConfig::visit(ConfigVisitor& v) {
+  v.field("connectivity", &connectivity, 8, 16, "8 or 16 (adds the knight moves)");
+  v.field("heuristic_weight", &heuristic_weight, 1.0, 10.0,
+          "A* heuristic weight (1 = optimal; w > 1 faster, at most w times worse)");
+}
+
 bool GridPlannerConfig::validate(std::string* why) const {
   if (connectivity != 8 && connectivity != 16) {
     if (why) *why = "grid planner: connectivity must be 8 or 16";

@@ -23,6 +23,23 @@ const char* followStateName(FollowState s) {
   return "unknown";
 }
 
+void PathFollowerConfig::visit(ConfigVisitor& v) {
+  v.field("lookahead_m", &lookahead_m, 1e-3, 100.0, "[m] pure-pursuit lookahead distance");
+  v.field("max_speed", &max_speed, 1e-3, 20.0, "[m/s]");
+  v.field("min_speed", &min_speed, 0.0, 20.0, "[m/s] floor while following (not at the goal)");
+  v.field("max_yaw_rate", &max_yaw_rate, 1e-3, 20.0, "[rad/s]");
+  v.field("max_accel", &max_accel, 1e-3, 100.0, "[m/s^2] speed-up limit");
+  v.field("max_decel", &max_decel, 1e-3, 100.0, "[m/s^2] braking towards the goal");
+  v.field("goal_tolerance_m", &goal_tolerance_m, 1e-3, 100.0,
+          "[m] the goal is reached within this distance of the path's end");
+  v.field("rotate_in_place_rad", &rotate_in_place_rad, 1e-3, kPi,
+          "[rad] heading errors above this turn on the spot");
+  v.field("stop_distance_m", &stop_distance_m, 0.0, 1e3,
+          "[m] how far ahead along the path lethal cells stop the robot (0 = off)");
+  v.field("stop_clearance_m", &stop_clearance_m, 0.0, 100.0,
+          "[m] half-width of the corridor checked for lethal cells");
+}
+
 bool PathFollowerConfig::validate(std::string* why) const {
   auto bad = [&](const std::string& w) {
     if (why) *why = "path follower: " + w;
@@ -48,24 +65,28 @@ PathFollower::PathFollower(const PathFollowerConfig& config) : config_(config) {
 }
 
 bool PathFollower::setPath(const std::vector<Pose2>& path) {
+  std::vector<Eigen::Vector2d> pts;
   for (const Pose2& p : path) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       ++stats_.bad_paths;
       clearPath();
       return false;
     }
-  }
-  pts_.clear();
-  for (const Pose2& p : path) {
     const Eigen::Vector2d q(p.x, p.y);
-    if (pts_.empty() || (q - pts_.back()).norm() > 1e-9) pts_.push_back(q);
+    if (pts.empty() || (q - pts.back()).norm() > 1e-9) pts.push_back(q);
   }
-  if (pts_.size() == 1) pts_.push_back(pts_.back());  // a single point: a goal where we stand
+  if (pts.size() == 1) pts.push_back(pts.back());  // a single point: a goal where we stand
+  if (!pts.empty() && pts == pts_) {
+    ++stats_.paths_unchanged;  // re-published: keep the progress (and a reached goal)
+    return true;
+  }
+  pts_ = std::move(pts);
   s_.assign(pts_.size(), 0.0);
   for (size_t i = 1; i < pts_.size(); ++i) s_[i] = s_[i - 1] + (pts_[i] - pts_[i - 1]).norm();
   s_proj_ = 0.0;
   done_ = false;
-  ++stats_.paths;
+  fresh_ = true;
+  if (!pts_.empty()) ++stats_.paths;
   return true;
 }
 
@@ -85,9 +106,33 @@ Eigen::Vector2d PathFollower::pointAt(double s) const {
   return pts_[k] + t * (pts_[k + 1] - pts_[k]);
 }
 
-bool PathFollower::blockedAhead(const CostField& f, double s_from) const {
-  const double step = 0.5 * f.resolution();
-  const int r = static_cast<int>(std::ceil(config_.stop_clearance_m / f.resolution()));
+namespace {
+// The two maps the stop check reads, behind one interface.
+struct FieldCells {
+  const CostField& f;
+  double resolution() const { return f.resolution(); }
+  bool cellOf(double x, double y, int* ix, int* iy) const { return f.cellOf(x, y, ix, iy); }
+  bool insideCell(int ix, int iy) const { return f.insideCell(ix, iy); }
+  bool lethal(int ix, int iy) const { return f.lethal(ix, iy); }
+  Eigen::Vector2d center(int ix, int iy) const { return f.cellCenter(ix, iy); }
+};
+struct GridCells {
+  const CostGrid& g;
+  double resolution() const { return g.resolution; }
+  bool cellOf(double x, double y, int* ix, int* iy) const { return g.cellOf(x, y, ix, iy); }
+  bool insideCell(int ix, int iy) const { return g.insideCell(ix, iy); }
+  bool lethal(int ix, int iy) const { return CostGrid::isLethal(g.at(ix, iy)); }
+  Eigen::Vector2d center(int ix, int iy) const {
+    return Eigen::Vector2d(g.cellCenterX(ix), g.cellCenterY(iy));
+  }
+};
+}  // namespace
+
+template <class Grid>
+bool PathFollower::blockedAhead(const Grid& f, double s_from) const {
+  const double res = f.resolution();
+  const double step = 0.5 * res;
+  const int r = static_cast<int>(std::ceil(config_.stop_clearance_m / res));
   const double r2 = config_.stop_clearance_m * config_.stop_clearance_m;
   const double s_to = std::min(s_.back(), s_from + config_.stop_distance_m);
   for (double s = s_from; s <= s_to + 1e-9; s += step) {
@@ -98,8 +143,7 @@ bool PathFollower::blockedAhead(const CostField& f, double s_from) const {
       for (int dx = -r; dx <= r; ++dx) {
         const int ix = cx + dx, iy = cy + dy;
         if (!f.insideCell(ix, iy) || !f.lethal(ix, iy)) continue;
-        if ((f.cellCenter(ix, iy) - p).squaredNorm() <= r2 + 0.5 * f.resolution() * f.resolution())
-          return true;
+        if ((f.center(ix, iy) - p).squaredNorm() <= r2 + 0.5 * res * res) return true;
       }
     }
   }
@@ -107,6 +151,18 @@ bool PathFollower::blockedAhead(const CostField& f, double s_from) const {
 }
 
 FollowCommand PathFollower::compute(const Pose2& pose, double dt, const CostField* field) {
+  if (!field) return computeWith<FieldCells>(pose, dt, nullptr);
+  const FieldCells cells{*field};
+  return computeWith(pose, dt, &cells);
+}
+
+FollowCommand PathFollower::compute(const Pose2& pose, double dt, const CostGrid& grid) {
+  const GridCells cells{grid};
+  return computeWith(pose, dt, &cells);
+}
+
+template <class Grid>
+FollowCommand PathFollower::computeWith(const Pose2& pose, double dt, const Grid* field) {
   ++stats_.commands;
   FollowCommand c;
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw) ||
@@ -124,7 +180,9 @@ FollowCommand PathFollower::compute(const Pose2& pose, double dt, const CostFiel
   const Eigen::Vector2d p(pose.x, pose.y);
   // projection: the closest point of the path at or after the previous projection, searched
   // within a window so that a path passing near itself is not short-cut
-  const double window = std::max(3.0 * config_.lookahead_m, 2.0);
+  const double window = fresh_ ? std::numeric_limits<double>::infinity()
+                              : std::max(3.0 * config_.lookahead_m, 2.0);
+  fresh_ = false;
   double best_d2 = std::numeric_limits<double>::infinity(), best_s = s_proj_;
   for (size_t k = 0; k + 1 < pts_.size(); ++k) {
     if (s_[k + 1] < s_proj_ - 1e-9) continue;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/core/io/config_fields.hpp"
 #include "vegetation_nav/core/planning/cost_grid.hpp"
 
 namespace vegetation_nav {
@@ -37,6 +38,7 @@ struct CostModelConfig {
   /// footprint, not only the robot's centre, stays off grass. 0 = off.
   double vegetation_inflation_m = 0.0;
 
+  void visit(ConfigVisitor& v);
   bool validate(std::string* why) const;
 };
 
@@ -120,6 +122,7 @@ struct SimplifyConfig {
   int random_shortcuts = 300;  ///< shortcut attempts between random points along the path
   int max_failures = 100;      ///< stop after this many consecutive attempts without gain
   uint64_t seed = 1;           ///< the attempts are pseudo-random but deterministic
+  void visit(ConfigVisitor& v);
 };
 /// Returns the number of accepted shortcuts; *path is never made more expensive.
 int simplifyPath(const CostField& field, const SimplifyConfig& config,

@@ -58,6 +58,9 @@ struct GlobalPlannerConfig {
   int max_iterations = 0;
   bool quiet_ompl = true;  ///< OMPL's log level WARN (its INFO lines are per solve)
 
+  /// Flat names for the planner and the cost model (`planner`, `vegetation_weight`, ...),
+  /// `simplifier/*` and `grid/*` for the nested ones.
+  void visit(ConfigVisitor& v);
   bool validate(std::string* why) const;
 };
 

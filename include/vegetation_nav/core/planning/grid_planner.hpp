@@ -19,6 +19,7 @@ struct GridPlannerConfig {
   int connectivity = 8;  ///< 8 or 16
   /// Heuristic weight (1 = optimal A*; > 1 faster, at most that factor worse).
   double heuristic_weight = 1.0;
+  void visit(ConfigVisitor& v);
   bool validate(std::string* why) const;
 };
 

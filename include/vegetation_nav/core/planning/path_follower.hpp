@@ -11,8 +11,12 @@
 /// order); curvature k = 2 * lateral / distance^2 to it, w = v * k. Speed is limited by
 /// max_speed, by max_yaw_rate / |k|, by the distance left (stops at the goal with max_decel),
 /// and by max_accel per call. A heading error above rotate_in_place_rad turns on the spot.
-/// Safety: with a CostField, lethal cells within stop_clearance_m of the path ahead (up to
-/// stop_distance_m) stop the robot (state BlockedAhead) until the path or the map changes.
+/// Safety: with a cost map (a CostField, or a raw CostGrid as the nodelet receives it), lethal
+/// cells within stop_clearance_m of the path ahead (up to stop_distance_m) stop the robot
+/// (state BlockedAhead) until the path or the map changes.
+/// A new path is picked up where the robot is: its first projection searches the whole path
+/// (so a replanned path that starts behind the robot is not driven from its start); setting
+/// the same path again (a planner's periodic re-publication) changes nothing.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -34,6 +38,7 @@ struct PathFollowerConfig {
   double rotate_in_place_rad = 1.0;  ///< [rad] heading error above which the robot turns on the spot
   double stop_distance_m = 2.0;      ///< [m] how far ahead along the path lethal cells are checked
   double stop_clearance_m = 0.35;    ///< [m] half-width of the checked corridor (robot half width)
+  void visit(ConfigVisitor& v);
   bool validate(std::string* why) const;
 };
 
@@ -55,7 +60,8 @@ struct FollowCommand {
 };
 
 struct PathFollowerStats {
-  uint64_t paths = 0;
+  uint64_t paths = 0;            ///< new paths accepted
+  uint64_t paths_unchanged = 0;  ///< setPath() with the path already being followed
   uint64_t commands = 0;
   uint64_t goals_reached = 0;
   uint64_t blocked = 0;  ///< commands that stopped for lethal cells ahead
@@ -67,20 +73,26 @@ class PathFollower {
  public:
   /// @throws std::invalid_argument if !config.validate().
   explicit PathFollower(const PathFollowerConfig& config);
-  /// Starts following `path` (start .. goal) from its beginning. An empty path, or one with a
-  /// non-finite point (rejected: false), stops the robot.
+  /// Starts following `path` (start .. goal) from the robot's closest point on it. The same
+  /// path again keeps the progress. An empty path, or one with a non-finite point (rejected:
+  /// false), stops the robot.
   bool setPath(const std::vector<Pose2>& path);
   void clearPath();
   bool hasPath() const { return pts_.size() >= 2; }
   /// One control step for a robot at `pose`, `dt` [s] after the previous call (acceleration
   /// limit). `field` (may be null) is the current cost map for the stop-on-lethal check.
   FollowCommand compute(const Pose2& pose, double dt, const CostField* field = nullptr);
+  /// Same, checking lethal cells of a raw CostGrid (no inflation; what the nodelet receives).
+  FollowCommand compute(const Pose2& pose, double dt, const CostGrid& grid);
 
   const PathFollowerConfig& config() const { return config_; }
   const PathFollowerStats& stats() const { return stats_; }
 
  private:
-  bool blockedAhead(const CostField& f, double s_from) const;
+  template <class Grid>
+  bool blockedAhead(const Grid& g, double s_from) const;
+  template <class Grid>
+  FollowCommand computeWith(const Pose2& pose, double dt, const Grid* grid);
   Eigen::Vector2d pointAt(double s) const;
 
   PathFollowerConfig config_;
@@ -90,6 +102,7 @@ class PathFollower {
   double s_proj_ = 0.0;    ///< arc length of the last projection (monotone)
   double v_prev_ = 0.0;
   bool done_ = false;
+  bool fresh_ = false;  ///< no projection onto the current path yet (search all of it)
 };
 
 }  // namespace planning
