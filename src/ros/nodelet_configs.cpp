@@ -1,5 +1,7 @@
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 
+#include "vegetation_nav/ros/sim_live.hpp"
+
 namespace vegetation_nav {
 namespace {
 template <class Config>
@@ -14,7 +16,10 @@ NodeletConfigInfo describe(const std::string& name) {
 std::vector<NodeletConfigInfo> nodeletConfigs() {
   return {describe<SweepAssemblerNodeletConfig>("sweep_assembler"),
           describe<RemissionClassifierNodeletConfig>("remission_classifier"),
-          describe<VibrationLabellerNodeletConfig>("vibration_labeller")};
+          describe<VibrationLabellerNodeletConfig>("vibration_labeller"),
+          describe<GlobalPlannerNodeletConfig>("global_planner"),
+          describe<PathFollowerNodeletConfig>("path_follower"),
+          describe<SimLiveConfig>("sim_live")};  // a node, not a nodelet: same parameter policy
 }
 
 }  // namespace vegetation_nav

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "vegetation_nav/core/io/config_fields.hpp"
+#include "vegetation_nav/core/planning/path_follower.hpp"
+#include "vegetation_nav/core/planning/replanner.hpp"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/sweep/scan_front_end.hpp"
 #include "vegetation_nav/core/vibration/labeller.hpp"
@@ -57,7 +59,65 @@ struct VibrationLabellerNodeletConfig {
   bool validate(std::string* why) const { return labeller.validate(why); }
 };
 
+struct GlobalPlannerNodeletConfig {
+  planning::ReplannerConfig replanner;
+  std::string robot_frame = "base_link";
+  double tf_max_age_s = 1.0;
+  /// OccupancyGrid value of vegetation cost 1: the map's vegetation_cost_max (core/map).
+  int cost_full_value = 80;
+  int cost_lethal_value = 100;
+  void visit(ConfigVisitor& v) {
+    replanner.visit(v);
+    v.field("robot_frame", &robot_frame, {}, "robot frame; its pose in the cost grid's frame is the start");
+    v.field("tf_max_age_s", &tf_max_age_s, 0.0, 3600.0,
+            "[s] an older robot pose is not planned from (0 = any age)");
+    v.field("cost_full_value", &cost_full_value, 1, 127,
+            "cost grid value of vegetation cost 1 (the map's vegetation_cost_max)");
+    v.field("cost_lethal_value", &cost_lethal_value, 1, 127, "cost grid values from here up are lethal");
+  }
+  bool validate(std::string* why) const {
+    if (!replanner.validate(why)) return false;
+    if (robot_frame.empty() || cost_lethal_value <= cost_full_value) {
+      if (why) *why = robot_frame.empty() ? "robot_frame is empty" : "cost_lethal_value must exceed cost_full_value";
+      return false;
+    }
+    return true;
+  }
+};
+
+struct PathFollowerNodeletConfig {
+  planning::PathFollowerConfig follower;
+  std::string robot_frame = "base_link";
+  double control_rate_hz = 20.0;
+  /// The path is dropped (robot stopped) when its stamp is older than this; the GlobalPlanner
+  /// re-publishes its path every replan_period_s. 0 = never stale.
+  double path_timeout_s = 10.0;
+  double tf_max_age_s = 0.5;
+  bool use_cost = true;
+  int cost_lethal_value = 100;
+  void visit(ConfigVisitor& v) {
+    follower.visit(v);
+    v.field("robot_frame", &robot_frame, {}, "robot frame, looked up in the path's frame");
+    v.field("control_rate_hz", &control_rate_hz, 0.1, 1000.0, "[Hz] cmd_vel rate");
+    v.field("path_timeout_s", &path_timeout_s, 0.0, 1e6,
+            "[s] stop when the path's stamp is older (0 = never)");
+    v.field("tf_max_age_s", &tf_max_age_s, 0.0, 3600.0,
+            "[s] stop when the robot's pose is older (0 = any age)");
+    v.field("use_cost", &use_cost, "subscribe to cost and stop for lethal cells ahead");
+    v.field("cost_lethal_value", &cost_lethal_value, 1, 127, "cost grid values from here up are lethal");
+  }
+  bool validate(std::string* why) const {
+    if (!follower.validate(why)) return false;
+    if (robot_frame.empty()) {
+      if (why) *why = "robot_frame is empty";
+      return false;
+    }
+    return true;
+  }
+};
+
 /// Name (as in launch/<name>.launch and config/<name>.yaml) -> describer of its defaults.
+/// Also lists the sim_live node's SimLiveConfig (ros/sim_live.hpp), which follows the same policy.
 struct NodeletConfigInfo {
   std::string name;
   std::vector<ConfigFieldInfo> fields;
