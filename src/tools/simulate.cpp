@@ -1,6 +1,7 @@
 // rosrun vegetation_nav simulate --scenario S --seed N --output DIR [options]
 // Runs the simulated campus (core sim::Simulator) and records what a real robot would record
 // into DIR/<scenario>.bag, ground truth under /truth/ only, plus DIR/<scenario>_truth.grid.
+// The live counterpart (same topics, driven by cmd_vel): sim_live.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -22,6 +23,7 @@
 
 #include "vegetation_nav/core/sim/simulator.hpp"
 #include "vegetation_nav/ros/conversions.hpp"
+#include "vegetation_nav/ros/sim_messages.hpp"
 
 using namespace vegetation_nav;
 
@@ -54,26 +56,15 @@ bool parseDouble(const char* s, double* out) {
   return true;
 }
 
-geometry_msgs::TransformStamped tfMsg(const ros::Time& t, const std::string& parent,
-                                      const std::string& child, const Eigen::Isometry3d& T) {
-  geometry_msgs::TransformStamped m;
-  m.header.stamp = t;
-  m.header.frame_id = parent;
-  m.child_frame_id = child;
-  m.transform = toTransformMsg(T);
-  return m;
-}
-
 class BagSink : public sim::SimSink {
  public:
   BagSink(rosbag::Bag* bag, double t0, bool truth_scans)
       : bag_(bag), t0_(t0), truth_scans_(truth_scans) {}
   ros::Time at(double t) const { return toRosTime(t0_ + t); }
 
+  // Messages from ros/sim_messages.hpp: the very ones the sim_live node publishes.
   void onPlatform(const sim::SimPlatformInfo& p) override {
-    tf2_msgs::TFMessage m;
-    m.transforms.push_back(tfMsg(at(0), "base_link", "tilt_link", p.base_T_tilt));
-    m.transforms.push_back(tfMsg(at(0), "base_link", "imu_link", p.base_T_imu));
+    const tf2_msgs::TFMessage m = sim_msgs::platformTf(p, at(0));
     // latched, like a robot_state_publisher's, so `rosbag play` delivers it to late joiners
     auto hdr = boost::make_shared<ros::M_string>();
     // rosbag takes a custom header as the whole connection record: without type, md5sum and
@@ -87,86 +78,42 @@ class BagSink : public sim::SimSink {
   }
   void onScan(const sim::SimScan& s) override {
     const ros::Time t = at(s.scan.stamp);
-    LaserScan shifted = s.scan;
-    shifted.stamp = t0_ + s.scan.stamp;
-    sensor_msgs::LaserScan m = toMsg(shifted, "laser");
+    sensor_msgs::LaserScan m, material, incidence;
+    sim_msgs::scanMsgs(s, t0_, &m, truth_scans_ ? &material : nullptr,
+                       truth_scans_ ? &incidence : nullptr);
     bag_->write("/scan", t, m);
     ++scans;
     if (!truth_scans_) return;
-    // /truth/material: ranges = noise-free range (NaN = no hit), intensities = Material id
-    m.ranges = s.truth_range;
-    m.intensities.resize(s.truth_material.size());
-    for (size_t i = 0; i < s.truth_material.size(); ++i)
-      m.intensities[i] = static_cast<float>(static_cast<uint8_t>(s.truth_material[i]));
-    bag_->write("/truth/material", t, m);
-    // /truth/incidence: intensities = true incidence angle [rad] (NaN = no hit)
-    m.intensities = s.truth_incidence;
-    bag_->write("/truth/incidence", t, m);
+    bag_->write("/truth/material", t, material);
+    bag_->write("/truth/incidence", t, incidence);
   }
   void onImu(const sim::SimImu& s) override {
-    sensor_msgs::Imu m;
-    m.header.stamp = at(s.stamp);
-    m.header.frame_id = "imu_link";
-    m.orientation.w = s.orientation.w();
-    m.orientation.x = s.orientation.x();
-    m.orientation.y = s.orientation.y();
-    m.orientation.z = s.orientation.z();
-    m.angular_velocity.x = s.angular_velocity.x();
-    m.angular_velocity.y = s.angular_velocity.y();
-    m.angular_velocity.z = s.angular_velocity.z();
-    m.linear_acceleration.x = s.linear_acceleration.x();
-    m.linear_acceleration.y = s.linear_acceleration.y();
-    m.linear_acceleration.z = s.linear_acceleration.z();
-    for (int i = 0; i < 3; ++i) {
-      m.orientation_covariance[4 * i] = 1e-4;  // ~0.5 deg (XSens MTi)
-      m.angular_velocity_covariance[4 * i] = 1e-5;
-      m.linear_acceleration_covariance[4 * i] = 4e-4;
-    }
-    bag_->write("/imu/data", m.header.stamp, m);
+    const ros::Time t = at(s.stamp);
+    bag_->write("/imu/data", t, sim_msgs::imuMsg(s, t));
   }
   void onOdom(const sim::SimOdom& s) override {
-    nav_msgs::Odometry m;
-    m.header.stamp = at(s.stamp);
-    m.header.frame_id = "odom";
-    m.child_frame_id = "base_link";
-    m.pose.pose = toPoseMsg(s.odom_T_base);
-    m.twist.twist.linear.x = s.v;
-    m.twist.twist.angular.z = s.w;
-    m.pose.covariance[0] = m.pose.covariance[7] = 0.01;
-    m.pose.covariance[35] = 0.01;
-    m.twist.covariance[0] = 1e-4;
-    m.twist.covariance[35] = 1e-3;
-    bag_->write("/odom", m.header.stamp, m);
+    const ros::Time t = at(s.stamp);
+    bag_->write("/odom", t, sim_msgs::odomMsg(s, t));
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(tfMsg(m.header.stamp, "odom", "base_link", s.odom_T_base));
-    bag_->write("/tf", m.header.stamp, tf);
+    tf.transforms.push_back(sim_msgs::odomTf(s, t));
+    bag_->write("/tf", t, tf);
   }
   void onJoint(const sim::SimJoint& s) override {
-    sensor_msgs::JointState m;
-    m.header.stamp = at(s.stamp);
-    m.name.push_back("tilt_joint");
-    m.position.push_back(s.tilt);
-    m.velocity.push_back(s.velocity);
-    bag_->write("/joint_states", m.header.stamp, m);
+    const ros::Time t = at(s.stamp);
+    bag_->write("/joint_states", t, sim_msgs::jointMsg(s, t));
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(tfMsg(m.header.stamp, "tilt_link", "laser", sim::tiltToLaser(s.tilt)));
-    bag_->write("/tf", m.header.stamp, tf);
+    tf.transforms.push_back(sim_msgs::laserTf(s, t));
+    bag_->write("/tf", t, tf);
   }
   void onLocalization(const sim::SimLocalization& s) override {
     const ros::Time t = at(s.stamp);
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(tfMsg(t, "map", "odom", s.map_T_odom));
+    tf.transforms.push_back(sim_msgs::mapOdomTf(s, t));
     bag_->write("/tf", t, tf);
-    geometry_msgs::PoseStamped p;
-    p.header.stamp = t;
-    p.header.frame_id = "map";
-    p.pose = toPoseMsg(s.map_T_base_true);
-    bag_->write("/truth/pose", t, p);
+    bag_->write("/truth/pose", t, sim_msgs::truthPoseMsg(s, t));
   }
   void onTruthTerrain(double stamp, Material terrain) override {
-    std_msgs::UInt8 m;
-    m.data = static_cast<uint8_t>(terrain);
-    bag_->write("/truth/terrain", at(stamp), m);
+    bag_->write("/truth/terrain", at(stamp), sim_msgs::terrainMsg(terrain));
   }
 
   long scans = 0;
