@@ -28,4 +28,17 @@
       over get the window's class -> labels (PointCloud2: x y z range incidence remission label
       probability) and the training-set CSV (docs/vibration.md).</description>
   </class>
+  <class name="vegetation_nav/GlobalPlanner" type="vegetation_nav::GlobalPlannerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>OMPL planner over the vegetation cost grid (Wurm et al. 2009, Sec. VI-D): cost
+      (nav_msgs/OccupancyGrid) + goal (geometry_msgs/PoseStamped, e.g. rviz's 2D Nav Goal) + tf
+      map&lt;-base_link -> path (nav_msgs/Path) and planner_status (std_msgs/String); replans on a
+      timer and when a map update blocks or worsens the path (docs/planning.md).</description>
+  </class>
+  <class name="vegetation_nav/PathFollower" type="vegetation_nav::PathFollowerNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Pure pursuit on path (nav_msgs/Path) with the robot pose from tf -> cmd_vel
+      (geometry_msgs/Twist) and follower_status; stops for lethal cells of cost ahead, an empty
+      or stale path and a missing robot pose (docs/planning.md).</description>
+  </class>
 </library>
