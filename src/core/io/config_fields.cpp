@@ -179,7 +179,10 @@ std::string ConfigDescriber::yaml() const {
       s += std::string(2 * k, ' ') + parts[k] + ":\n";
       open.push_back(parts[k]);
     }
-    const std::string v = r.type == "string" ? "\"" + r.value + "\"" : r.value;
+    std::string v = r.type == "string" ? "\"" + r.value + "\"" : r.value;
+    // YAML 1.1 (rosparam) reads "1e+09" as a string: a float needs the dot ("1.0e+09").
+    if (r.type == "double" && v.find('.') == std::string::npos && v.find('e') != std::string::npos)
+      v.insert(v.find('e'), ".0");
     s += std::string(2 * parts.size(), ' ') + leaf + ": " + v + "  # " + r.doc +
          (r.range.empty() ? "" : " " + r.range) + "\n";
   }
