@@ -26,6 +26,8 @@ struct SimSweepConfig {
   std::function<void(const sim::SimPlatformInfo&)> on_platform;
   std::function<void(const sim::SimImu&)> on_imu;
   std::function<void(const sim::SimOdom&)> on_odom;
+  /// Localization and the true pose (truth: evaluation only, never for the pipeline).
+  std::function<void(const sim::SimLocalization&)> on_localization;
   std::function<void(double sim_t, double total)> progress;  ///< about once per sim second
 };
 
