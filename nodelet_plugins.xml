@@ -28,4 +28,11 @@
       over get the window's class -> labels (PointCloud2: x y z range incidence remission label
       probability) and the training-set CSV (docs/vibration.md).</description>
   </class>
+  <class name="vegetation_nav/TraversabilityGrid" type="vegetation_nav::TraversabilityGridNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Hata-Wolf traversability (CERMA 2009): sweep (PointCloud2, fixed frame) + tf ->
+      traversability / traversability_relative (OccupancyGrid, 100 * (1 - index) of methods 1
+      and 2), terrain_classes (OccupancyGrid of the terrain MLP's classes) and terrain_image
+      (rgb8, the paper's legend); docs/traversability.md.</description>
+  </class>
 </library>

@@ -41,6 +41,31 @@ bool TraversabilityGridConfig::validate(std::string* why) const {
   return true;
 }
 
+void TraversabilityGridConfig::visit(ConfigVisitor& v) {
+  v.field("resolution_m", &resolution_m, 0.005, 1.0, "[m] cell edge (paper: 0.05)");
+  v.field("size_cells", &size_cells, 8, kMaxSizeCells, "window edge in cells (robot-centred)");
+  v.field("phi_m", &phi_m, 1e-6, 10.0, "[m] index 0 above this height (difference) (paper: 0.10)");
+  v.field("max_height_m", &max_height_m, 0.0, 100.0,
+          "[m] ignore points higher above the robot's plane (overhangs; 0 = keep all)");
+  v.field("max_range_m", &max_range_m, 0.0, 1000.0,
+          "[m] ignore points farther from the robot (0 = the window)");
+  v.field("recenter_distance_m", &recenter_distance_m, 0.0, 1000.0,
+          "[m] scroll when the robot is this far from the window centre");
+  v.field("min_points", &min_points, 1, 1000000, "points a cell needs to be known");
+  v.field("line_ground_reference", &line_ground_reference,
+          "per scan line, heights relative to the corridor ground ahead (unmodelled pitch/roll)");
+  v.field("corridor_half_width_m", &corridor_half_width_m, 1e-3, 10.0,
+          "[m] corridor either side of the heading that defines a line's ground");
+  v.field("min_reference_points", &min_reference_points, 3, 100000,
+          "corridor points a line needs for its ground fit");
+  v.field("reference_inlier_m", &reference_inlier_m, 1e-4, 1.0,
+          "[m] corridor points this close to the fit are ground");
+  v.field("max_reference_offset_m", &max_reference_offset_m, 0.0, 1.0,
+          "[m] larger ground offsets are refused (a wall ahead stays a wall)");
+  v.field("max_reference_slope", &max_reference_slope, 0.0, 1.0,
+          "larger ground slopes across the line are refused");
+}
+
 float traversabilityIndex(float value, double phi) {
   if (!(value == value)) return kNaN;
   const double v = std::fabs(static_cast<double>(value));

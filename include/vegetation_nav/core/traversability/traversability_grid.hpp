@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/core/io/config_fields.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
 
 namespace vegetation_nav {
@@ -50,6 +51,7 @@ struct TraversabilityGridConfig {
   double max_reference_offset_m = 0.06;  ///< [m] |a| (1 deg of pitch at 3.4 m)
   double max_reference_slope = 0.05;     ///< |b| (about 3 deg of roll)
   bool validate(std::string* why) const;
+  void visit(ConfigVisitor& v);  ///< names, ranges and docs (nodelet params, --set)
 };
 
 /// Counters since construction (reset() keeps them).
