@@ -294,7 +294,8 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr, "training the remission SVM on %zu truth-labelled points\n",
                    points.size());
-      remission = tools::trainTruthRemission(points, seed, remission_range, &err, &remission_cv);
+      remission = tools::trainTruthRemission(points, seed, remission_range, s.quiet, &err,
+                                             &remission_cv);
       if (!remission) {
         std::fprintf(stderr, "evaluate_mlp: remission SVM: %s\n", err.c_str());
         return 1;

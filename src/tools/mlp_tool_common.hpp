@@ -45,6 +45,7 @@ struct MlpToolSettings {
   TerrainMlpConfig mlp;
   double duration = 0.0;  ///< [s] per world, 0 = whole path
   bool quiet = false;
+  ConfigValues grid_values;  ///< --set NAME=VALUE / --config FILE for the grid's fields
   MlpToolSettings() {
     // 5 m: beyond it the unmodelled pitch and roll of the platform (odometry is planar) lift
     // far grass cells by several cm per degree, and dark asphalt is no longer detected at the
@@ -57,6 +58,7 @@ struct MlpToolSettings {
 inline bool parseSharedOption(const std::string& a, int argc, char** argv, int* i,
                               MlpToolSettings* s) {
   auto next = [&] { return argValue(argc, argv, i, a); };
+  if (configArg(argc, argv, i, &s->grid_values)) return true;
   if (a == "--hidden") {
     s->hidden.clear();
     for (uint64_t h : argUintList(next())) s->hidden.push_back(static_cast<int>(h));
@@ -99,10 +101,17 @@ inline const char* sharedUsage() {
          "  --resolution M         grid cell (default 0.05 m)\n"
          "  --max-range M          grid points within M of the robot (default 5 m; 0 = all)\n"
          "  --duration S           simulate only S seconds per world (0 = whole path)\n"
+         "  --set NAME=VALUE       any TraversabilityGrid parameter (docs/traversability.md),\n"
+         "                         e.g. --set line_ground_reference=false; --config FILE.yaml\n"
          "  --quiet                less progress on stderr\n";
 }
 
-inline bool validateSettings(const MlpToolSettings& s, std::string* why) {
+/// Applies --set / --config to the grid, then validates everything.
+inline bool validateSettings(MlpToolSettings& s, std::string* why) {
+  if (!s.grid_values.empty() &&
+      !applyConfigValues(s.grid_values, "--set/--config", &s.drive.grid, why))
+    return false;
+  s.drive.truth.phi_m = s.drive.grid.phi_m;  // the truth's step threshold follows the grid's
   if (!s.drive.validate(why)) return false;
   for (int h : s.hidden) {
     TerrainMlpConfig c = s.mlp;
@@ -162,8 +171,8 @@ inline bool collectWorld(const MlpToolSettings& s, uint64_t seed, bool want_poin
 /// A remission SVM trained on simulator-truth labels (fixed-tilt geometry of the hata worlds:
 /// the self-supervised labels need the wheels on grass, which the hata path never is).
 inline std::shared_ptr<RemissionClassifier> trainTruthRemission(
-    const std::vector<LabelledPoint>& points, uint64_t seed, double max_range, std::string* err,
-    double* cv_accuracy) {
+    const std::vector<LabelledPoint>& points, uint64_t seed, double max_range, bool quiet,
+    std::string* err, double* cv_accuracy) {
   std::vector<std::vector<double>> X;
   std::vector<int> y;
   X.reserve(points.size());
@@ -176,7 +185,13 @@ inline std::shared_ptr<RemissionClassifier> trainTruthRemission(
   tc.max_search_samples = 3000;
   tc.max_train_samples = 20000;
   tc.seed = seed * 7919 + 17;
-  std::shared_ptr<const SvmClassifier> svm(SvmClassifier::train(X, y, tc, nullptr, err));
+  const SvmClassifier::Progress progress = [quiet](const SvmGridPoint& g, std::size_t done,
+                                                   std::size_t total) {
+    if (!quiet || done == total)
+      std::fprintf(stderr, "remission SVM grid %zu/%zu log2_l %+.0f log2_c %+.0f cv %.4f\n", done,
+                   total, g.log2_l, g.log2_c, g.cv_accuracy);
+  };
+  std::shared_ptr<const SvmClassifier> svm(SvmClassifier::train(X, y, tc, progress, err));
   if (!svm) return nullptr;
   if (cv_accuracy) *cv_accuracy = svm->cvAccuracy();
   RemissionClassifierConfig rc;
@@ -232,7 +247,7 @@ inline bool plotLearningCurves(const std::string& png,
   gp << "set terminal pngcairo size " << 520 * curves.size() << ",420 font ',10'\n"
      << "set output '" << png << "'\n"
      << "set multiplot layout 1," << curves.size() << "\n"
-     << "set logscale y\nset xlabel 'epoch'\nset ylabel 'MSE'\nset key top right\n"
+     << "set logscale y\nset yrange [*:1]\nset xlabel 'epoch'\nset ylabel 'MSE'\nset key top right\n"
      << "set grid\n";
   for (const auto& hc : curves) {
     const std::string f = dir + "/h" + std::to_string(hc.first) + ".dat";
