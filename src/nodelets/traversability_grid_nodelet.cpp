@@ -21,35 +21,12 @@
 #include "vegetation_nav/core/traversability/grid_layer.hpp"
 #include "vegetation_nav/ros/conversions.hpp"
 #include "vegetation_nav/ros/grid_conversions.hpp"
+#include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 #include "vegetation_nav/ros/tf_wait_queue.hpp"
 
 namespace vegetation_nav {
-
-struct TraversabilityGridNodeletConfig {
-  TraversabilityGridConfig grid;
-  std::string base_frame = "base_link";
-  std::string model;  ///< terrain MLP file (train_mlp); empty = no terrain_classes
-  double tf_wait_s = 0.5;
-  double tf_cache_s = 30.0;
-  bool lazy = true;
-  void visit(ConfigVisitor& v) {
-    grid.visit(v);
-    v.field("base_frame", &base_frame, {}, "robot frame: its pose is the robot's plane");
-    v.field("model", &model, {}, "terrain MLP file (train_mlp --output); empty = no classes");
-    v.field("tf_wait_s", &tf_wait_s, 0.0, 60.0, "[s] of newer sweeps a sweep may wait for tf");
-    v.field("tf_cache_s", &tf_cache_s, 1.0, 3600.0, "[s] tf buffer length");
-    v.field("lazy", &lazy, "subscribe to sweep only while an output has subscribers");
-  }
-  bool validate(std::string* why) const {
-    if (base_frame.empty()) {
-      *why = "base_frame must not be empty";
-      return false;
-    }
-    return grid.validate(why);
-  }
-};
 
 class TraversabilityGridNodelet : public nodelet::Nodelet {
  public:

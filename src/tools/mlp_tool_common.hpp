@@ -46,12 +46,6 @@ struct MlpToolSettings {
   double duration = 0.0;  ///< [s] per world, 0 = whole path
   bool quiet = false;
   ConfigValues grid_values;  ///< --set NAME=VALUE / --config FILE for the grid's fields
-  MlpToolSettings() {
-    // 5 m: beyond it the unmodelled pitch and roll of the platform (odometry is planar) lift
-    // far grass cells by several cm per degree, and dark asphalt is no longer detected at the
-    // grazing angles of a -10 deg tilt; Wurm's classifier uses the same limit.
-    drive.grid.max_range_m = 5.0;
-  }
 };
 
 /// Parses the options both tools share; returns false if `a` is not one of them.

@@ -9,6 +9,7 @@
 #include "vegetation_nav/core/io/config_fields.hpp"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/sweep/scan_front_end.hpp"
+#include "vegetation_nav/core/traversability/traversability_grid.hpp"
 #include "vegetation_nav/core/vibration/labeller.hpp"
 
 namespace vegetation_nav {
@@ -55,6 +56,30 @@ struct VibrationLabellerNodeletConfig {
     v.field("append", &append, "true: start from the samples already in training_set");
   }
   bool validate(std::string* why) const { return labeller.validate(why); }
+};
+
+struct TraversabilityGridNodeletConfig {
+  TraversabilityGridConfig grid;
+  std::string base_frame = "base_link";
+  std::string model;  ///< terrain MLP file (train_mlp); empty = no terrain_classes
+  double tf_wait_s = 0.5;
+  double tf_cache_s = 30.0;
+  bool lazy = true;
+  void visit(ConfigVisitor& v) {
+    grid.visit(v);
+    v.field("base_frame", &base_frame, {}, "robot frame: its pose is the robot's plane");
+    v.field("model", &model, {}, "terrain MLP file (train_mlp --output); empty = no classes");
+    v.field("tf_wait_s", &tf_wait_s, 0.0, 60.0, "[s] of newer sweeps a sweep may wait for tf");
+    v.field("tf_cache_s", &tf_cache_s, 1.0, 3600.0, "[s] tf buffer length");
+    v.field("lazy", &lazy, "subscribe to sweep only while an output has subscribers");
+  }
+  bool validate(std::string* why) const {
+    if (base_frame.empty()) {
+      if (why) *why = "base_frame must not be empty";
+      return false;
+    }
+    return grid.validate(why);
+  }
 };
 
 /// Name (as in launch/<name>.launch and config/<name>.yaml) -> describer of its defaults.

@@ -44,7 +44,7 @@ bool TraversabilityGridConfig::validate(std::string* why) const {
 void TraversabilityGridConfig::visit(ConfigVisitor& v) {
   v.field("resolution_m", &resolution_m, 0.005, 1.0, "[m] cell edge (paper: 0.05)");
   v.field("size_cells", &size_cells, 8, kMaxSizeCells, "window edge in cells (robot-centred)");
-  v.field("phi_m", &phi_m, 1e-6, 10.0, "[m] index 0 above this height (difference) (paper: 0.10)");
+  v.field("phi_m", &phi_m, 1e-6, 10.0, "[m] threshold: index 0 above it, 1 - value / phi below (paper: 0.10)");
   v.field("max_height_m", &max_height_m, 0.0, 100.0,
           "[m] ignore points higher above the robot's plane (overhangs; 0 = keep all)");
   v.field("max_range_m", &max_range_m, 0.0, 1000.0,

@@ -30,7 +30,9 @@ struct TraversabilityGridConfig {
   /// passes under (tree crowns), not ground. 0 = keep everything.
   double max_height_m = 1.5;
   /// [m] points farther than this (horizontally) from the robot are ignored; 0 = the window.
-  double max_range_m = 0.0;
+  /// 5 m: beyond, a tilted scanner's residual attitude error lifts far ground by several cm,
+  /// and dark asphalt at grazing angles is no longer seen (docs/traversability.md).
+  double max_range_m = 5.0;
   /// [m] the window scrolls (in whole cells) when the robot is farther than this from its
   /// centre, along x or y. Must leave the robot inside the window.
   double recenter_distance_m = 0.5;
