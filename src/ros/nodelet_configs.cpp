@@ -19,6 +19,7 @@ std::vector<NodeletConfigInfo> nodeletConfigs() {
           describe<VibrationLabellerNodeletConfig>("vibration_labeller"),
           describe<GlobalPlannerNodeletConfig>("global_planner"),
           describe<PathFollowerNodeletConfig>("path_follower"),
+          describe<TraversabilityGridNodeletConfig>("traversability_grid"),
           describe<SimLiveConfig>("sim_live")};  // a node, not a nodelet: same parameter policy
 }
 

@@ -40,6 +40,9 @@ class SweepSink : public sim::SimSink {
     if (config_.on_odom) config_.on_odom(o);
     poser_.onOdom(o);
   }
+  void onLocalization(const sim::SimLocalization& l) override {
+    if (config_.on_localization) config_.on_localization(l);
+  }
   void onJoint(const sim::SimJoint& j) override { poser_.onJoint(j); }
   void onScan(const sim::SimScan& s) override {
     poser_.onScan(s);
