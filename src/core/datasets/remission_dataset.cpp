@@ -40,6 +40,9 @@ class SweepSink : public sim::SimSink {
     while (odom_.size() > 2 && odom_[1].stamp < odom_.back().stamp - 2.0) odom_.pop_front();
     drain(false);
   }
+  void onLocalization(const sim::SimLocalization& l) override {
+    if (config_.on_localization) config_.on_localization(l);
+  }
   void onJoint(const sim::SimJoint& j) override {
     joints_.push_back(j);
     while (joints_.size() > 2 && joints_[1].stamp < joints_.back().stamp - 2.0) joints_.pop_front();
@@ -187,6 +190,7 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
   sim::Simulator simulator(sc);
   if (!simulator.init(err)) return false;
   out->sensor = simulator.sensor().name;
+  if (config.on_world) config.on_world(simulator.world());
   SweepSink sink(config, on_sweep, out);
   if (!simulator.run(sink, config.progress, err)) return false;
   sink.finish();

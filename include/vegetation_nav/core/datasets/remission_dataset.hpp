@@ -10,6 +10,7 @@
 
 #include "vegetation_nav/core/sim/material.hpp"
 #include "vegetation_nav/core/sim/sim_events.hpp"
+#include "vegetation_nav/core/sim/world.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
 #include "vegetation_nav/core/sweep/sweep_assembler.hpp"
 
@@ -26,6 +27,10 @@ struct SimSweepConfig {
   std::function<void(const sim::SimPlatformInfo&)> on_platform;
   std::function<void(const sim::SimImu&)> on_imu;
   std::function<void(const sim::SimOdom&)> on_odom;
+  /// map -> odom as the simulated localization publishes it (to put sweeps into the map frame).
+  std::function<void(const sim::SimLocalization&)> on_localization;
+  /// The truth world, once, before the first event (valid only during the call: copy it).
+  std::function<void(const sim::World&)> on_world;
   std::function<void(double sim_t, double total)> progress;  ///< about once per sim second
 };
 
