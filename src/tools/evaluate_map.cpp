@@ -53,7 +53,8 @@ void usage() {
       "usage: evaluate_map [--seed N] [--model-from campus|pioneer] [--model PREFIX]\n"
       "         [--train-seeds a,b] [--train-duration S] [--labels areas|truth]\n"
       "         [--area-margin M] [--vibration-seeds a,b] [--duration S] [--ray-casting]\n"
-      "         [--threads N] [--full-grid] [--save-model PREFIX] [--save-map FILE]\n"
+      "         [--threads N] [--full-grid] [--grid lmin,lmax,cmin,cmax] [--set NAME=VALUE]\n"
+      "         [--config FILE] [--save-model PREFIX] [--save-map FILE]\n"
       "         [--write-errors FILE.csv] [--write-point-errors FILE.csv] [--quiet]\n"
       "  --seed N            campus world judged (default 1)\n"
       "  --model-from campus  train the campus platform's model on --train-seeds (default\n"
@@ -65,6 +66,9 @@ void usage() {
       "  --area-margin M     [m] distance chosen areas keep from anything else (0.5)\n"
       "  --duration S        simulate only S s of the campus loop (0 = all, ~888 s)\n"
       "  --ray-casting       map with free-space ray casting (default off)\n"
+      "  --set NAME=VALUE, --config FILE  sweep_assembler/<param> (e.g.\n"
+      "                      sweep_assembler/normals/min_planarity=50) and vegetation_map/<param>,\n"
+      "                      for the training drives and the campus drive alike\n"
       "  --exclude-curb      score curbs neither in the map nor for points (default: curb =\n"
       "                      street, as process_bag)\n");
 }
@@ -192,7 +196,7 @@ struct TrainSet {
 /// The campus platform's drives on other seeds, labelled by chosen areas (or per-beam truth).
 bool collectCampusTraining(const std::vector<uint64_t>& seeds, double duration,
                            const std::string& labels, double margin, double max_range,
-                           std::size_t stride, const NormalConfig& normals, bool quiet,
+                           std::size_t stride, const SweepAssemblerConfig& assembler, bool quiet,
                            TrainSet* out, SimSweepInfo* info, std::string* err) {
   for (uint64_t s : seeds) {
     std::unique_ptr<sim::World> world;
@@ -202,7 +206,7 @@ bool collectCampusTraining(const std::vector<uint64_t>& seeds, double duration,
     sc.scenario = "campus";
     sc.seed = s;
     sc.duration = duration;
-    sc.assembler.normals = normals;
+    sc.assembler = assembler;
     sc.on_world = [&](const sim::World& w) {
       world.reset(new sim::World(w));
       if (labels == "areas") areas.reset(new ChosenAreas(*world, margin));
@@ -288,7 +292,7 @@ int main(int argc, char** argv) {
   int threads = 2;
   int grid[4] = {0, 0, 0, 0};
   bool have_grid = false;
-  NormalConfig normals;
+  vegetation_nav::tools::ConfigValues config_values;
   bool full_grid = false, quiet = false, ray_casting = false, exclude_curb = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -318,12 +322,8 @@ int main(int argc, char** argv) {
     else if (a == "--grid") {
       vegetation_nav::tools::argGrid(next(), &grid[0], &grid[1], &grid[2], &grid[3]);
       have_grid = true;
-    } else if (a == "--normal-min-planarity")
-      normals.min_planarity = vegetation_nav::tools::argDouble(next());
-    else if (a == "--normal-gate-factor")
-      normals.gate_factor = vegetation_nav::tools::argDouble(next());
-    else if (a == "--normal-min-gate")
-      normals.min_gate = vegetation_nav::tools::argDouble(next());
+    } else if (vegetation_nav::tools::configArg(argc, argv, &i, &config_values))
+      continue;
     else if (a == "--ray-casting")
       ray_casting = true;
     else if (a == "--exclude-curb")
@@ -359,13 +359,27 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "evaluate_map: bad --area-margin/--train-duration/--duration/--threads\n");
     return 2;
   }
+  // --set / --config: the scan front end's assembler (incl. normals/...) and the map.
+  SweepAssemblerConfig assembler;
+  VegetationMapConfig mc;
   {
     std::string why;
-    if (!normals.validate(&why)) {
-      std::fprintf(stderr, "evaluate_map: normal estimation: %s\n", why.c_str());
+    for (const auto& kv : config_values)
+      if (kv.first.rfind("sweep_assembler/", 0) != 0 && kv.first.rfind("vegetation_map/", 0) != 0) {
+        std::fprintf(stderr, "evaluate_map: --set %s: names start with sweep_assembler/ or "
+                     "vegetation_map/\n", kv.first.c_str());
+        return 2;
+      }
+    if (!applyConfigValues(vegetation_nav::tools::configSection(config_values, "sweep_assembler/"),
+                           "sweep_assembler", &assembler, &why) ||
+        !applyConfigValues(vegetation_nav::tools::configSection(config_values, "vegetation_map/"),
+                           "vegetation_map", &mc, &why)) {
+      std::fprintf(stderr, "evaluate_map: %s\n", why.c_str());
       return 2;
     }
+    if (ray_casting) mc.ray_casting = true;
   }
+  const NormalConfig& normals = assembler.normals;
   if (train_seeds.empty()) train_seeds = {seed + 100, seed + 101};
   if (vibration_seeds.empty()) vibration_seeds = {seed + 200, seed + 201};
   for (uint64_t s : train_seeds)
@@ -400,7 +414,7 @@ int main(int argc, char** argv) {
                    "labels from %s\n",
                    joinSeeds(train_seeds).c_str(), train_duration,
                    labels == "areas" ? "chosen street-only / lawn-only areas" : "per-beam truth");
-      if (!collectCampusTraining(train_seeds, train_duration, labels, margin, max_range, 10, normals,
+      if (!collectCampusTraining(train_seeds, train_duration, labels, margin, max_range, 10, assembler,
                                  quiet, &set, &train_info, &err)) {
         std::fprintf(stderr, "evaluate_map: campus training drive: %s\n", err.c_str());
         return 1;
@@ -425,7 +439,7 @@ int main(int argc, char** argv) {
         SelfSupervisedSetConfig c;
         c.sim.scenario = "training";
         c.sim.seed = s;
-        c.sim.assembler.normals = normals;
+        c.sim.assembler = assembler;
         c.labeller.max_range = max_range;
         if (!simulateSelfSupervisedSet(c, vib, &ss, nullptr, &err)) {
           std::fprintf(stderr, "evaluate_map: self-supervised labels, seed %llu: %s\n",
@@ -498,7 +512,7 @@ int main(int argc, char** argv) {
     SimSweepConfig tc;
     tc.scenario = "test";
     tc.seed = seed;
-    tc.assembler.normals = normals;
+    tc.assembler = assembler;
     std::vector<float> pt;
     RemissionStats rs;
     const float prior = static_cast<float>(rc.prior);
@@ -520,8 +534,6 @@ int main(int argc, char** argv) {
   const double t_model = now();
 
   // ------------------------------------------------------------- the campus drive, mapped
-  VegetationMapConfig mc;
-  mc.ray_casting = ray_casting;
   VegetationMap map(mc);
   std::unique_ptr<sim::World> world;
   Localization loc;
@@ -543,7 +555,7 @@ int main(int argc, char** argv) {
   sc.scenario = "campus";
   sc.seed = seed;
   sc.duration = duration;
-  sc.assembler.normals = normals;
+  sc.assembler = assembler;
   sc.on_world = [&](const sim::World& w) {
     world.reset(new sim::World(w));
     border.reset(new BorderDistanceMap(*world));

@@ -116,6 +116,36 @@ struct VegetationMap::Buffers {
 
 // ---------------------------------------------------------------------------------- config
 
+void VegetationMapConfig::visit(ConfigVisitor& v) {
+  v.field("resolution", &resolution_m, 0.01, 2.0, "[m] voxel edge (paper: 0.1)");
+  v.field("frame_id", &frame_id, {}, "frame of the map (checked when a file is loaded)");
+  v.field("prior", &prior, 1e-6, 1.0 - 1e-6, "P(v) of eq. 12; p == prior carries no evidence");
+  v.field("vegetation_clamp_min", &vegetation_clamp_min, 1e-12, 1.0,
+          "lower clamp of P(v|z_1:t): keeps the map adaptive");
+  v.field("vegetation_clamp_max", &vegetation_clamp_max, 0.0, 1.0 - 1e-12,
+          "upper clamp of P(v|z_1:t)");
+  v.field("prob_hit", &prob_hit, 0.5, 1.0, "OctoMap sensor model: P(occupied | hit)");
+  v.field("prob_miss", &prob_miss, 0.0, 0.5, "OctoMap sensor model: P(occupied | miss)");
+  v.field("occupancy_clamp_min", &occupancy_clamp_min, 0.0, 0.5, "OctoMap clamping, lower");
+  v.field("occupancy_clamp_max", &occupancy_clamp_max, 0.5, 1.0, "OctoMap clamping, upper");
+  v.field("occupied_threshold", &occupied_threshold, 0.0, 1.0,
+          "occupancy above this: the voxel is part of a surface");
+  v.field("ray_casting", &ray_casting, "free space along every beam from its line's origin");
+  v.field("max_range", &max_range_m, 0.0, 1e4, "[m] farther points are not inserted as hits");
+  v.field("max_ray_length", &max_ray_length_m, 0.0, 1e4,
+          "[m] free space is cleared at most this far from the laser");
+  v.field("surface_min_gap", &surface_min_gap_m, 0.0, 100.0,
+          "[m] unoccupied gap that separates two surface patches of a column");
+  v.field("obstacle_min_height", &obstacle_min_height_m, 0.0, 100.0,
+          "[m] a drivable patch this tall is an obstacle");
+  v.field("robot_height", &robot_height_m, 0.0, 100.0,
+          "[m] clearance needed above the drivable patch (else lethal)");
+  v.field("max_step", &max_step_m, 0.0, 100.0, "[m] larger step to a neighbour: lethal");
+  v.field("vegetation_cost_max", &vegetation_cost_max, 0, 99, "cost at P(v) = 1 (lethal = 100)");
+  v.field("vegetation_lethal_probability", &vegetation_lethal_probability, 0.0, 1e6,
+          "P(v) at or above this is lethal (> 1: never)");
+}
+
 bool VegetationMapConfig::validate(std::string* why) const {
   auto bad = [&](const std::string& w) {
     if (why) *why = w;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/core/io/config_fields.hpp"
 #include "vegetation_nav/core/map/grid2d.hpp"
 #include "vegetation_nav/core/map/vegetation_octree.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
@@ -65,6 +66,7 @@ struct VegetationMapConfig {
   double vegetation_lethal_probability = 2.0;
 
   bool validate(std::string* why) const;
+  void visit(ConfigVisitor& v);  ///< names, ranges and docs (parameters, --set, docs tables)
 };
 
 /// Counters since construction (they feed the nodelet's diagnostics).
