@@ -20,6 +20,9 @@ void NormalConfig::visit(ConfigVisitor& v) {
           "middle / smallest eigenvalue below this: no normal");
   v.field("min_out_of_plane", &min_out_of_plane, 0.0, 1.0,
           "[m] neighbour spread out of the scan plane below this: no normal");
+  v.field("max_residual", &max_residual, 0.0, 10.0,
+          "[m] RMS distance of the neighbours from their plane above this (a step): no normal; "
+          "0 = off");
 }
 
 bool NormalConfig::validate(std::string* why) const {
@@ -44,6 +47,8 @@ bool NormalConfig::validate(std::string* why) const {
     return fail("normals.min_planarity must be >= 1");
   if (!(min_out_of_plane >= 0.0) || !std::isfinite(min_out_of_plane))
     return fail("normals.min_out_of_plane must be >= 0");
+  if (!(max_residual >= 0.0) || !std::isfinite(max_residual))
+    return fail("normals.max_residual must be >= 0");
   return true;
 }
 
@@ -132,6 +137,7 @@ void estimateNormals(const Sweep& sweep, const std::vector<Eigen::Vector3f>& sca
   const bool have_origins = scan_origins.size() == static_cast<size_t>(S);
   const bool have_axes = scan_axes.size() == static_cast<size_t>(S);
   const double out_of_plane2 = config.min_out_of_plane * config.min_out_of_plane;
+  const double max_residual2 = config.max_residual * config.max_residual;
 
   // Packed coordinates (NaN = invalid): the window loop reads 12 of SweepPoint's 32 bytes.
   const size_t N = sweep.points.size();
@@ -190,6 +196,11 @@ void estimateNormals(const Sweep& sweep, const std::vector<Eigen::Vector3f>& sca
       }
       if (!(ev(1) > config.min_planarity * std::max(ev(0), 0.0)) || !(ev(1) > 0.0)) {
         if (stats) ++stats->degenerate;
+        continue;
+      }
+      // ev(0): variance of the neighbours along the normal = mean squared plane residual.
+      if (config.max_residual > 0.0 && !(ev(0) <= max_residual2)) {
+        if (stats) ++stats->rough;
         continue;
       }
       if (have_axes && config.min_out_of_plane > 0.0) {

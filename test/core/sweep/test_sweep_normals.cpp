@@ -34,7 +34,7 @@ struct SimRun {
 // Feeds `n` scans of a laser on a base moving at v [m/s]; tilt(t) from `tilt_of`.
 template <typename TiltFn>
 SimRun simulate(const World& world, const SweepAssemblerConfig& config, int n, double v,
-                double height, TiltFn tilt_of, double noise, unsigned seed) {
+                double height, TiltFn tilt_of, double noise, unsigned seed, double yaw = 0.0) {
   SweepAssembler assembler(config);
   std::mt19937 rng(seed);
   SimRun run;
@@ -50,7 +50,7 @@ SimRun simulate(const World& world, const SweepAssemblerConfig& config, int n, d
   for (int k = 0; k < n; ++k) {
     const double t = k / 75.0, tilt = tilt_of(t);
     const Eigen::Isometry3d T =
-        sweeptest::basePose(t, v) * sweeptest::mount(height) * sim::tiltToLaser(tilt);
+        sweeptest::basePose(t, v, yaw) * sweeptest::mount(height) * sim::tiltToLaser(tilt);
     std::vector<float> truth;
     LaserScan scan = sweeptest::castScan(world, T, t, noise, &rng, &truth);
     pending.push_back(truth);
@@ -186,6 +186,49 @@ TEST(Normals, CurbFaceAndTopSeparated) {
             << median(flat) << "\n";
 }
 
+TEST(Normals, StepWindowsGetNoIncidenceRatherThanAWrongOne) {
+  // The campus platform (fixed -20 deg, 0.75 m) driving along a 12 cm curb 4.5 m to its side,
+  // whose face it sees at ~5 m. The neighbourhood windows there hold the face and the street
+  // before it; their compromise plane makes the face look like ground seen at grazing
+  // incidence (its bright head-on remission then looks like grass). max_residual refuses them.
+  World world;
+  world.curb_x = 4.5;
+  world.curb_height = 0.12;
+  SweepAssemblerConfig config;
+  config.mode = "fixed";
+  config.scans_per_sweep = 75;
+  auto run = [&](double max_residual, size_t* missing, size_t* ground_missing, size_t* ground) {
+    config.normals.max_residual = max_residual;
+    const SimRun r = simulate(
+        world, config, 150, 0.55, 0.75, [](double) { return -20 * kDeg; }, 0.01, 21, M_PI / 2);
+    const auto face = errors(
+        r, [&](const SweepPoint& p) {
+          return std::fabs(p.x - world.curb_x) < 0.01 && p.z > 0.02 && p.z < 0.1;
+        },
+        missing);
+    *ground_missing = 0;
+    *ground = errors(r, [&](const SweepPoint& p) { return p.x < world.curb_x - 0.5; },
+                     ground_missing).size();
+    return face;
+  };
+  size_t missing_off = 0, missing_on = 0, gm_off = 0, gm_on = 0, g_off = 0, g_on = 0;
+  const auto off = run(0.0, &missing_off, &gm_off, &g_off);
+  const auto on = run(NormalConfig().max_residual, &missing_on, &gm_on, &g_on);
+  auto wrong = [](const std::vector<double>& e) {
+    return static_cast<size_t>(std::count_if(e.begin(), e.end(), [](double d) { return d > 30; }));
+  };
+  std::cout << "curb face ahead: without max_residual " << wrong(off) << " of " << off.size()
+            << " wrong by > 30 deg (median " << median(off) << "), with: " << wrong(on) << " of "
+            << on.size() << " (" << missing_on << " refused); ground refused " << gm_off << " / "
+            << gm_on << " of " << g_off + gm_off << "\n";
+  ASSERT_GT(off.size(), 20u);
+  EXPECT_GT(wrong(off), off.size() / 4);  // the failure this guards against
+  EXPECT_LT(wrong(on), wrong(off) / 5);
+  EXPECT_GT(missing_on, missing_off);
+  // flat ground away from the curb keeps its incidence
+  EXPECT_LT(static_cast<double>(gm_on), 0.05 * (g_on + gm_on));
+}
+
 TEST(Normals, StandingFixedTiltScannerGivesNoNormalNotGarbage) {
   World world;
   SweepAssemblerConfig config;
@@ -216,5 +259,8 @@ TEST(Normals, InvalidConfigIsRefused) {
   EXPECT_FALSE(c.validate(&why));
   c = NormalConfig();
   c.min_planarity = std::nan("");
+  EXPECT_FALSE(c.validate(&why));
+  c = NormalConfig();
+  c.max_residual = -0.01;
   EXPECT_FALSE(c.validate(&why));
 }

@@ -37,6 +37,15 @@ struct NormalConfig {
   /// than this (std dev): points all in the laser's own plane (a fixed-tilt scanner standing
   /// still repeats one line; range noise stays in that plane) say nothing about the surface.
   double min_out_of_plane = 0.002;
+  /// [m] Reject a fit whose neighbours lie farther than this (RMS) from their plane: a window
+  /// straddling a step (a curb's vertical face and the ground before it) gives a compromise
+  /// plane whose normal, and so the incidence, is wrong by up to 60 deg while the remission is
+  /// that of the face seen head-on; such points must get no incidence rather than a wrong one.
+  /// Range noise adds at most its sigma (1 cm at normal incidence, less at grazing); 0 = off.
+  /// 0.01: on the campus (Powerbot, fixed -20 deg) the outer curb's face seen at 4.5-5 m got
+  /// 75-85 deg instead of ~25 deg and 95 % of all false vegetation; on the Pioneer test world
+  /// precision went 0.99951 -> 0.99973 with 3 % fewer points classified (docs/map.md).
+  double max_residual = 0.01;
 
   bool validate(std::string* why) const;
   void visit(ConfigVisitor& v);  ///< names, ranges and docs of the fields
@@ -48,6 +57,7 @@ struct NormalStats {
   uint64_t few_neighbors = 0;  ///< valid points with < min_neighbors gated neighbours
   uint64_t degenerate = 0;     ///< neighbours (nearly) collinear (min_planarity)
   uint64_t in_scan_plane = 0;  ///< neighbours all in one scan plane (min_out_of_plane)
+  uint64_t rough = 0;          ///< neighbours off their plane by more than max_residual (RMS)
   int scan_stride_used = 1;    ///< stride of the last sweep
 };
 
