@@ -21,7 +21,7 @@ endif()
 
 set(ROS_COMPONENTS roscpp nodelet pluginlib tf2 tf2_ros tf2_msgs message_filters
     sensor_msgs nav_msgs geometry_msgs visualization_msgs std_msgs diagnostic_updater
-    diagnostic_msgs rosbag)
+    diagnostic_msgs rosbag std_srvs)
 find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)

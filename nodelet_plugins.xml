@@ -28,4 +28,12 @@
       over get the window's class -> labels (PointCloud2: x y z range incidence remission label
       probability) and the training-set CSV (docs/vibration.md).</description>
   </class>
+  <class name="vegetation_nav/VegetationMap" type="vegetation_nav::VegetationMapNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>The vegetation map (Wurm et al. 2009, Sec. V-B): classified sweeps
+      (PointCloud2 with p_vegetation) + tf -> an OctoMap tree with vegetation log-odds per
+      voxel (eq. 12), multi-level surface patches and the 2D layers vegetation / elevation /
+      cost (OccupancyGrid), surfaces (PointCloud2), markers (cubes); services ~save, ~reset;
+      ~map_file resumed at start and autosaved (docs/map.md).</description>
+  </class>
 </library>

@@ -28,6 +28,7 @@
   <depend>diagnostic_updater</depend>
   <depend>diagnostic_msgs</depend>
   <depend>rosbag</depend>
+  <depend>std_srvs</depend>
   <depend>eigen</depend>
   <!-- rosdep keys: libsvm-dev and libfftw3 are in ros/rosdistro rosdep/base.yaml; octomap and
        ompl resolve to the ROS packages on Noetic (Debian here: liboctomap-dev, libompl-dev,

@@ -1,6 +1,7 @@
 <launch>
   <!-- The whole front end in ONE nodelet manager, so clouds pass between stages by pointer:
-       scan + tf -> SweepAssembler -> sweep -> RemissionClassifier -> classified,
+       scan + tf -> SweepAssembler -> sweep -> RemissionClassifier -> classified
+       -> VegetationMap -> vegetation / elevation / cost grids, surfaces, markers,
        and sweep + imu/data + odom -> VibrationLabeller -> labels + training-set CSV.
        Live robot: leave bag empty. Playback: bag:=/path/to/campus.bag (uses /clock). -->
   <arg name="manager" default="vegetation_nav_manager" doc="Name of the nodelet manager all stages share."/>
@@ -13,6 +14,8 @@
   <arg name="remission_model" default="" doc="Remission classifier model prefix (train_remission); empty = no classifier."/>
   <arg name="vibration_model" default="" doc="Vibration classifier model prefix (train_vibration); empty = no labeller."/>
   <arg name="training_set" default="$(env HOME)/.ros/training_set.csv" doc="Where the labeller writes self-supervised samples."/>
+  <arg name="map" default="true" doc="Run the VegetationMap on classified (needs remission_model)."/>
+  <arg name="map_file" default="" doc="VegetationMap file: resumed at start, autosaved; empty = none."/>
   <arg name="rviz" default="false" doc="Start rviz with rviz/vegetation_nav.rviz."/>
   <arg name="scan" default="scan" doc="LaserScan topic (intensities = raw remission)."/>
   <arg name="imu" default="imu/data" doc="sensor_msgs/Imu topic."/>
@@ -39,6 +42,14 @@
     <arg name="bond" value="$(arg bond)"/>
     <arg name="model" value="$(arg remission_model)"/>
   </include>
+
+  <group if="$(arg map)">
+    <include if="$(eval remission_model != '')" file="$(find vegetation_nav)/launch/vegetation_map.launch">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="bond" value="$(arg bond)"/>
+      <arg name="map_file" value="$(arg map_file)"/>
+    </include>
+  </group>
 
   <include if="$(eval vibration_model != '')" file="$(find vegetation_nav)/launch/vibration_labeller.launch">
     <arg name="manager" value="$(arg manager)"/>

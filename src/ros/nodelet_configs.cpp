@@ -14,7 +14,8 @@ NodeletConfigInfo describe(const std::string& name) {
 std::vector<NodeletConfigInfo> nodeletConfigs() {
   return {describe<SweepAssemblerNodeletConfig>("sweep_assembler"),
           describe<RemissionClassifierNodeletConfig>("remission_classifier"),
-          describe<VibrationLabellerNodeletConfig>("vibration_labeller")};
+          describe<VibrationLabellerNodeletConfig>("vibration_labeller"),
+          describe<VegetationMapNodeletConfig>("vegetation_map")};
 }
 
 }  // namespace vegetation_nav

@@ -18,6 +18,14 @@
 //   --model-from pioneer  the Pioneer 2AT's self-supervised model (vibration labels on the
 //       `training` scenario, as evaluate_remission trains it), carried over unchanged.
 //   --model PREFIX        a saved model.
+//
+// Scoring (vegetation = positive): every map column hit by a point within the classifier's
+// range whose drivable patch (VegetationMap::drivablePatch) is a surface on the ground (within
+// 0.2 m of the truth height) and has evidence; its truth is the class of at least 3 of the 4
+// truth-raster cells (0.05 m) it covers. Cells split 2:2 by a class border are right either
+// way and reported apart (map_tied_*; map_strict_* counts them as vegetation). Points: every
+// point that got a model probability and truly hit street or vegetation (curbs = street, as
+// process_bag). Per-material confusion and errors by distance to the class border for both.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -620,11 +628,12 @@ int main(int argc, char** argv) {
   // --------------------------------------------------------------------- map scoring
   std::fprintf(stderr, "evaluate_map: scoring %zu map columns seen within %.1f m\n", seen.size(),
                max_range);
-  BinaryConfusion cells, pure_cells;
+  BinaryConfusion cells, pure_cells, strict_cells;
+  uint64_t tied_cells = 0, tied_as_vegetation = 0;
   MaterialConfusion cell_materials;
   ErrorsByBorderDistance cell_border(0.1, 1.0);
   uint64_t surface_seen = 0, surface_no_evidence = 0, obstacles_with_evidence = 0, off_ground = 0;
-  uint64_t mixed_cells = 0, other_cells = 0, layer_mismatches = 0;
+  uint64_t other_cells = 0, layer_mismatches = 0;
   FILE* ef = errors_out.empty() ? nullptr : std::fopen(errors_out.c_str(), "w");
   if (ef) std::fprintf(ef, "x,y,z,truth,material,veg_subcells,p_vegetation,count,border_m\n");
   {
@@ -675,13 +684,11 @@ int main(int argc, char** argv) {
             continue;
           }
           if (exclude_curb && t.majority == Material::Curb) continue;
-          // truth: vegetation if at least half the cell is, else street if at least half is
-          bool truth_veg;
-          if (t.veg >= 2)
-            truth_veg = true;
-          else if (t.street >= 2)
-            truth_veg = false;
-          else {
+          // Truth: the class of at least three of the cell's four 0.05 m truth cells. A 2:2
+          // cell (a class border through the cell) is right either way: reported apart, and
+          // in the strict variant counted as vegetation.
+          const bool has_class = t.veg >= 2 || t.street >= 2;
+          if (!has_class) {
             ++other_cells;
             continue;
           }
@@ -690,8 +697,15 @@ int main(int argc, char** argv) {
             ++surface_no_evidence;
             continue;
           }
-          if (t.veg == 2 && t.street == 2) ++mixed_cells;
           const bool pred = s.p_vegetation >= 0.5f;
+          const bool tie = t.veg == 2 && t.street == 2;
+          strict_cells.add(t.veg >= 2, pred);
+          if (tie) {
+            ++tied_cells;
+            tied_as_vegetation += pred;
+            continue;
+          }
+          const bool truth_veg = t.veg >= 3;
           cells.add(truth_veg, pred);
           if (t.pure()) pure_cells.add(truth_veg, pred);
           cell_materials.add(t.majority, pred);
@@ -765,7 +779,11 @@ int main(int argc, char** argv) {
   std::printf("map_pure_cells: %llu\nmap_pure_precision: %.6f\nmap_pure_recall: %.6f\n",
               static_cast<unsigned long long>(pure_cells.total()), pure_cells.precision(),
               pure_cells.recall());
-  std::printf("map_half_half_cells: %llu\n", static_cast<unsigned long long>(mixed_cells));
+  std::printf("map_tied_cells: %llu\nmap_tied_cells_as_vegetation: %llu\n",
+              static_cast<unsigned long long>(tied_cells),
+              static_cast<unsigned long long>(tied_as_vegetation));
+  std::printf("map_strict_precision: %.6f\nmap_strict_recall: %.6f\n", strict_cells.precision(),
+              strict_cells.recall());
   std::printf("map_cells_other_material: %llu\nmap_cells_off_ground: %llu\n",
               static_cast<unsigned long long>(other_cells), static_cast<unsigned long long>(off_ground));
   std::printf("map_obstacle_cells_with_evidence: %llu\n",

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vegetation_nav/core/io/config_fields.hpp"
+#include "vegetation_nav/core/map/vegetation_map.hpp"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/sweep/scan_front_end.hpp"
 #include "vegetation_nav/core/vibration/labeller.hpp"
@@ -55,6 +56,43 @@ struct VibrationLabellerNodeletConfig {
     v.field("append", &append, "true: start from the samples already in training_set");
   }
   bool validate(std::string* why) const { return labeller.validate(why); }
+};
+
+struct VegetationMapNodeletConfig {
+  VegetationMapConfig map;
+  std::string map_file;  ///< loaded at start, autosaved, written by ~save; empty = none
+  double autosave_period_s = 30.0;
+  double publish_period_s = 1.0;
+  double markers_period_s = 5.0;
+  std::size_t max_markers = 200000;
+  double surfaces_radius_m = 20.0;
+  double tf_wait_s = 0.5;
+  double elevation_min_m = -2.0, elevation_max_m = 8.0;
+  void visit(ConfigVisitor& v) {
+    map.visit(v);
+    v.field("map_file", &map_file, {},
+            "map file: resumed at start, autosaved, written by ~save (empty = none)");
+    v.field("autosave_period_s", &autosave_period_s, 0.0, 86400.0,
+            "[s] autosave period when the map changed (0 = only ~save and shutdown)");
+    v.field("publish_period_s", &publish_period_s, 0.01, 3600.0,
+            "[s] grids and surfaces are published at most this often");
+    v.field("markers_period_s", &markers_period_s, 0.0, 3600.0,
+            "[s] markers (the whole map as cubes) at most this often");
+    v.field("max_markers", &max_markers, 0, 100000000, "cubes per marker message (0 = all)");
+    v.field("surfaces_radius_m", &surfaces_radius_m, 0.0, 1e4,
+            "[m] surfaces are published within this distance of the last sweep");
+    v.field("tf_wait_s", &tf_wait_s, 0.0, 60.0,
+            "[s] of newer sweep time a sweep may wait for tf map <- its frame");
+    v.field("elevation_min_m", &elevation_min_m, -1e4, 1e4, "[m] elevation grid value 0");
+    v.field("elevation_max_m", &elevation_max_m, -1e4, 1e4, "[m] elevation grid value 100");
+  }
+  bool validate(std::string* why) const {
+    if (!(elevation_max_m > elevation_min_m)) {
+      if (why) *why = "elevation_max_m must exceed elevation_min_m";
+      return false;
+    }
+    return map.validate(why);
+  }
 };
 
 /// Name (as in launch/<name>.launch and config/<name>.yaml) -> describer of its defaults.
