@@ -121,11 +121,11 @@ void VegetationMapConfig::visit(ConfigVisitor& v) {
   v.field("frame_id", &frame_id, {}, "frame of the map (checked when a file is loaded)");
   v.field("prior", &prior, 1e-6, 1.0 - 1e-6, "P(v) of eq. 12; p == prior carries no evidence");
   v.field("vegetation_clamp_min", &vegetation_clamp_min, 1e-12, 1.0,
-          "lower clamp of P(v|z_1:t): keeps the map adaptive");
+          "lower clamp of the posterior P(v) (keeps the map adaptive)");
   v.field("vegetation_clamp_max", &vegetation_clamp_max, 0.0, 1.0 - 1e-12,
-          "upper clamp of P(v|z_1:t)");
-  v.field("prob_hit", &prob_hit, 0.5, 1.0, "OctoMap sensor model: P(occupied | hit)");
-  v.field("prob_miss", &prob_miss, 0.0, 0.5, "OctoMap sensor model: P(occupied | miss)");
+          "upper clamp of the posterior P(v)");
+  v.field("prob_hit", &prob_hit, 0.5, 1.0, "OctoMap sensor model: occupancy probability of a hit");
+  v.field("prob_miss", &prob_miss, 0.0, 0.5, "OctoMap sensor model: occupancy probability of a miss");
   v.field("occupancy_clamp_min", &occupancy_clamp_min, 0.0, 0.5, "OctoMap clamping, lower");
   v.field("occupancy_clamp_max", &occupancy_clamp_max, 0.5, 1.0, "OctoMap clamping, upper");
   v.field("occupied_threshold", &occupied_threshold, 0.0, 1.0,
