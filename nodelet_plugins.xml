@@ -48,4 +48,12 @@
       and 2), terrain_classes (OccupancyGrid of the terrain MLP's classes) and terrain_image
       (rgb8, the paper's legend); docs/traversability.md.</description>
   </class>
+  <class name="vegetation_nav/VegetationMap" type="vegetation_nav::VegetationMapNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>The vegetation map (Wurm et al. 2009, Sec. V-B): classified sweeps
+      (PointCloud2 with p_vegetation) + tf -> an OctoMap tree with vegetation log-odds per
+      voxel (eq. 12), multi-level surface patches and the 2D layers vegetation / elevation /
+      cost (OccupancyGrid), surfaces (PointCloud2), markers (cubes); services ~save, ~reset;
+      ~map_file resumed at start and autosaved (docs/map.md).</description>
+  </class>
 </library>

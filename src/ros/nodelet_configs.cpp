@@ -20,6 +20,7 @@ std::vector<NodeletConfigInfo> nodeletConfigs() {
           describe<GlobalPlannerNodeletConfig>("global_planner"),
           describe<PathFollowerNodeletConfig>("path_follower"),
           describe<TraversabilityGridNodeletConfig>("traversability_grid"),
+          describe<VegetationMapNodeletConfig>("vegetation_map"),
           describe<SimLiveConfig>("sim_live")};  // a node, not a nodelet: same parameter policy
 }
 

@@ -103,6 +103,7 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
   sim::Simulator simulator(sc);
   if (!simulator.init(err)) return false;
   out->sensor = simulator.sensor().name;
+  if (config.on_world) config.on_world(simulator.world());
   SweepSink sink(config, on_sweep, out);
   if (!simulator.run(sink, config.progress, err)) return false;
   sink.finish();
