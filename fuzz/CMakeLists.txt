@@ -10,7 +10,9 @@ endif()
 set(VEGNAV_FUZZ_TIME 30 CACHE STRING "[s] ctest run time per fuzz target")
 
 # name -> core sources it links (relative to src/core).
-set(VEGNAV_FUZZ_model_loader learning/svm.cpp io/training_set.cpp io/key_value_file.cpp io/atomic_file.cpp
+set(VEGNAV_FUZZ_model_loader
+    learning/svm.cpp learning/svm_train.cpp learning/svm_model_io.cpp learning/platt.cpp
+    learning/feature_scaling.cpp io/training_set.cpp io/key_value_file.cpp io/atomic_file.cpp
     remission/remission_classifier.cpp)
 
 # <libsvm/svm.h>: add its parent only when it is not a default system directory (-isystem

@@ -1,12 +1,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
 
+#include "vegetation_nav/core/io/key_value_file.hpp"
 #include "vegetation_nav/core/learning/svm.hpp"
 
 using namespace vegetation_nav;
@@ -344,4 +346,82 @@ TEST_F(SvmFile, SaveRejectsBadMetadata) {
   EXPECT_FALSE(clf_->save(prefix_ + "x", {{"dims", "5"}}, &err_));
   EXPECT_FALSE(clf_->save(prefix_ + "x", {{"bad key", "5"}}, &err_));
   EXPECT_FALSE(clf_->save(prefix_ + "x", {{"k", "two\nlines"}}, &err_));
+}
+
+// Models written before the loader moved to KeyValueFile (the fuzz seeds were saved by that
+// code: meta, NUL, model) still load, and give the probabilities they were trained with.
+TEST(SvmLegacyFiles, ModelsSavedByTheOldWriterStillLoad) {
+  for (const char* name : {"generic_2d", "remission_3d", "remission_3d_coverage", "truncated"}) {
+    const std::string blob = readAll(std::string("../fuzz/corpus/model_loader/") + name);
+    const std::size_t nul = blob.find('\0');
+    ASSERT_NE(nul, std::string::npos) << name;
+    std::string err;
+    std::map<std::string, std::string> md;
+    auto c = SvmClassifier::loadFromStrings(blob.substr(nul + 1), blob.substr(0, nul), &err, &md);
+    if (std::string(name) == "truncated") {
+      EXPECT_FALSE(c);
+      EXPECT_NE(err.find("model"), std::string::npos) << err;
+      continue;
+    }
+    ASSERT_TRUE(c) << name << ": " << err;
+    EXPECT_EQ(md.at("format"), "vegetation_nav_svm");
+    EXPECT_EQ(std::to_string(c->supportVectors()), md.at("support_vectors"));
+    EXPECT_EQ(c->dims(), std::string(name) == "generic_2d" ? 2u : 3u);
+    EXPECT_LT(c->plattA(), 0.0);
+    // Saved again and loaded back: the very same function.
+    const std::string prefix = tmpPrefix(std::string("legacy_") + name);
+    std::map<std::string, std::string> caller;
+    for (const auto& kv : md)
+      if (kv.first == "sensor" || kv.first == "mounting" || kv.first.rfind("coverage_", 0) == 0)
+        caller.insert(kv);
+    ASSERT_TRUE(c->save(prefix, caller, &err)) << err;
+    auto again = SvmClassifier::load(prefix, &err);
+    ASSERT_TRUE(again) << err;
+    const double x[3] = {0.4, 0.6, 900.0};
+    EXPECT_EQ(again->rawDecision(x), c->rawDecision(x));
+    EXPECT_EQ(again->probability(x), c->probability(x));
+    std::remove((prefix + ".model").c_str());
+    std::remove((prefix + ".meta").c_str());
+  }
+}
+
+TEST_F(SvmFile, MetaIsAKeyValueFileAndAnyValueRoundTrips) {
+  const std::map<std::string, std::string> odd = {{"note", "run #3 (wet)"},
+                                                  {"quoted", "\"as is\""},
+                                                  {"single", "'x' # y"},
+                                                  {"padded", "  spaces  "},
+                                                  {"empty", ""}};
+  ASSERT_TRUE(clf_->save(prefix_, odd, &err_)) << err_;
+  KeyValueFile kv;
+  ASSERT_TRUE(kv.load(prefix_ + ".meta", &err_)) << err_;  // the metadata parser reads it
+  EXPECT_EQ(kv.values().at("format"), "vegetation_nav_svm");
+  std::map<std::string, std::string> md;
+  ASSERT_TRUE(SvmClassifier::load(prefix_, &err_, &md)) << err_;
+  for (const auto& e : odd) EXPECT_EQ(md.at(e.first), e.second) << e.first;
+}
+
+TEST_F(SvmFile, ErrorsNameTheFileAndTheLine) {
+  auto lineOf = [](const std::string& text, const std::string& what) {
+    const std::size_t p = text.find(what);
+    return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + p, '\n'));
+  };
+  const std::string platt = meta_.substr(meta_.find("platt_a: "));
+  const std::string platt_line = platt.substr(0, platt.find('\n'));
+  const std::string bad_meta = replace(meta_, platt_line, "platt_a: 0.5");
+  std::ofstream(prefix_ + ".meta") << bad_meta;
+  std::string err;
+  EXPECT_FALSE(SvmClassifier::load(prefix_, &err));
+  EXPECT_NE(err.find(prefix_ + ".meta: line " + std::to_string(lineOf(bad_meta, "platt_a"))),
+            std::string::npos)
+      << err;
+  std::ofstream(prefix_ + ".meta") << meta_ + "no colon here\n";
+  EXPECT_FALSE(SvmClassifier::load(prefix_, &err));
+  EXPECT_NE(err.find(prefix_ + ".meta: line "), std::string::npos) << err;
+  std::ofstream(prefix_ + ".meta") << meta_;
+  const std::string bad_model = replace(model_, "2:", "2:x");
+  std::ofstream(prefix_ + ".model") << bad_model;
+  EXPECT_FALSE(SvmClassifier::load(prefix_, &err));
+  EXPECT_NE(err.find(prefix_ + ".model: line " + std::to_string(lineOf(bad_model, "2:x"))),
+            std::string::npos)
+      << err;
 }

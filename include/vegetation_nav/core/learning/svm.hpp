@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/core/learning/feature_scaling.hpp"
+#include "vegetation_nav/core/learning/platt.hpp"
+
 namespace vegetation_nav {
 
 /// Grid search and training settings. The grid is the paper's: log2 l in [-15, 3],
@@ -33,21 +36,6 @@ struct SvmTrainConfig {
 /// One evaluated grid point.
 struct SvmGridPoint {
   double log2_l, log2_c, cv_accuracy;
-};
-
-/// Fits Platt's sigmoid P(y=1|f) = 1 / (1 + exp(A f + B)) by the robust Newton method of
-/// Lin, Lin & Weng (2007), with Platt's smoothed targets. y: 1 = positive, 0 = negative.
-/// fix_b_zero fits A only. Deterministic. Returns false when the input is unusable.
-bool fitPlatt(const std::vector<double>& f, const std::vector<int>& y, bool fix_b_zero, double* a,
-              double* b, std::string* err);
-
-/// Per-feature min-max scaling to [0, 1]; constant features map to 0.
-struct FeatureScaling {
-  std::vector<double> min, max;
-  void fit(const std::vector<std::vector<double>>& X);
-  /// out[i] = (x[i] - min[i]) / (max[i] - min[i]) (0 for constant features).
-  void apply(const double* x, double* out) const;
-  std::size_t dims() const { return min.size(); }
 };
 
 class SvmClassifier {
@@ -104,17 +92,21 @@ class SvmClassifier {
   /// Out-of-fold points whose label by sign(f) differs from the label by p >= 0.5.
   std::size_t plattSignDisagreements() const;
 
-  /// Writes <prefix>.model (libsvm) and <prefix>.meta (text key: value: version, dims,
-  /// scaling, Platt A/B, grid result, training set size, CV accuracy, plus caller metadata such
-  /// as sensor and mounting). Files are written atomically (tmp + fsync + rename).
+  /// Writes <prefix>.model (libsvm text) and <prefix>.meta (a KeyValueFile: format, version,
+  /// dims, scaling, Platt A/B, grid result, training set size, CV accuracy, plus caller
+  /// metadata such as sensor and mounting; values holding '#' or quotes are stored quoted).
+  /// Both files are written atomically (writeFileAtomic). Caller keys must be [A-Za-z0-9_]+,
+  /// not one of the model's own, with single-line values.
   bool save(const std::string& prefix, const std::map<std::string, std::string>& metadata,
             std::string* err) const;
-  /// Validates everything (own parser: counts, indices, finiteness, model/meta consistency);
-  /// never crashes on malformed input. metadata receives every meta key (own and caller's).
+  /// Validates everything (own libsvm parser: counts, indices, finiteness; meta through
+  /// KeyValueFile; model/meta consistency); never crashes on malformed input. Errors name the
+  /// file and, where one line is at fault, its number ("<prefix>.model: line 12: ...").
+  /// metadata receives every meta key (own and caller's).
   static std::unique_ptr<SvmClassifier> load(
       const std::string& prefix, std::string* err,
       std::map<std::string, std::string>* metadata = nullptr);
-  /// load() from in-memory texts (used by load() and by the fuzz target).
+  /// load() from in-memory texts (the fuzz target); errors name them "model" and "meta".
   static std::unique_ptr<SvmClassifier> loadFromStrings(
       const std::string& model_text, const std::string& meta_text, std::string* err,
       std::map<std::string, std::string>* metadata = nullptr);
