@@ -156,10 +156,14 @@ int main(int argc, char** argv) {
   }
   std::string err;
   std::vector<BorealRun> runs;
-  if (!loadBorealTc(data, {"ASPHALT", "FLOORING", "SANDY_LOAM", "SNOW"}, 0.555, &runs, &err)) {
+  std::vector<std::string> warnings;
+  if (!loadBorealTc(data, {"ASPHALT", "FLOORING", "SANDY_LOAM", "SNOW"}, 0.555, &runs, &err,
+                    &warnings)) {
     std::cerr << "evaluate_borealtc: " << err << "\n";
     return 1;
   }
+  for (const std::string& w : warnings) std::cerr << "evaluate_borealtc: warning: " << w << "\n";
+  std::cout << "borealtc_load_warnings: " << warnings.size() << "\n";
   const std::vector<bool> train_mask = borealTrainMask(runs);
   std::vector<bool> test_mask(runs.size());
   std::size_t ntrain = 0;

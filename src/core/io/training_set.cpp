@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <map>
 #include <sstream>
 
 namespace vegetation_nav {
@@ -52,74 +51,108 @@ bool parseNumber(const std::string& s, double* v) {
   return true;
 }
 
-enum Column { kRange, kIncidence, kRemission, kLabel, kProbability, kX, kY, kZ, kStamp, kCount };
-const char* const kColumnNames[kCount] = {"range", "incidence", "remission", "label", "probability",
-                                          "x",     "y",         "z",         "stamp"};
+std::string joinNames(const std::vector<CsvColumn>& columns, bool required_only) {
+  std::string s;
+  for (const CsvColumn& c : columns)
+    if (c.required || !required_only) s += (s.empty() ? "" : ",") + c.name;
+  return s;
+}
 
 }  // namespace
 
-
-bool readTrainingSetCsv(const std::string& path, std::vector<TrainingSample>* samples,
-                        std::string* err) {
+bool readCsvByName(const std::string& path, const std::vector<CsvColumn>& columns,
+                   const CsvRowCallback& row, std::string* err, std::vector<bool>* present) {
   std::ifstream in(path);
   if (!in) {
-    setErr(err, "cannot open training set " + path);
+    setErr(err, "cannot open " + path);
     return false;
   }
-  std::string line;
-  std::size_t line_no = 0;
-  int col_of[kCount];
-  for (int& c : col_of) c = -1;
-  std::size_t n_cols = 0;
+  const std::string need = joinNames(columns, true);
+  std::vector<int> col_of(columns.size(), -1);  // header position of each wanted column
+  std::vector<double> values(columns.size());
+  std::size_t n_cells = 0, line_no = 0;
   bool have_header = false;
-  std::vector<TrainingSample> out;
+  std::string line;
   while (std::getline(in, line)) {
     ++line_no;
+    if (line_no == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // UTF-8 BOM
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
-    const std::vector<std::string> cells = splitCsv(t);
+    std::vector<std::string> cells = splitCsv(t);
     const std::string where = path + ":" + std::to_string(line_no) + ": ";
     if (!have_header) {
-      std::map<std::string, int> seen;
       for (std::size_t i = 0; i < cells.size(); ++i) {
-        if (cells[i].empty()) {
-          setErr(err, where + "empty column name in header");
-          return false;
-        }
-        if (!seen.emplace(cells[i], static_cast<int>(i)).second) {
-          setErr(err, where + "duplicate column '" + cells[i] + "'");
-          return false;
-        }
-        for (int c = 0; c < kCount; ++c)
-          if (cells[i] == kColumnNames[c]) col_of[c] = static_cast<int>(i);
-      }
-      for (int c = kRange; c <= kLabel; ++c) {
-        if (col_of[c] < 0) {
-          setErr(err, where + "header lacks required column '" + kColumnNames[c] +
-                          "' (need range,incidence,remission,label)");
-          return false;
+        std::string name = cells[i];
+        if (name.size() >= 2 && name.front() == '"' && name.back() == '"')
+          name = trim(name.substr(1, name.size() - 2));
+        for (std::size_t c = 0; c < columns.size(); ++c) {
+          if (name != columns[c].name) continue;
+          if (col_of[c] >= 0) {
+            setErr(err, where + "column '" + name + "' appears twice in the header");
+            return false;
+          }
+          col_of[c] = static_cast<int>(i);
         }
       }
-      n_cols = cells.size();
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        if (columns[c].required && col_of[c] < 0) {
+          setErr(err, where + "missing required column '" + columns[c].name + "' (need " + need +
+                          "; the header is '" + t + "')");
+          return false;
+        }
+      n_cells = cells.size();
       have_header = true;
+      if (present) {
+        present->assign(columns.size(), false);
+        for (std::size_t c = 0; c < columns.size(); ++c) (*present)[c] = col_of[c] >= 0;
+      }
       continue;
     }
-    if (cells.size() != n_cols) {
-      setErr(err, where + "expected " + std::to_string(n_cols) + " columns, got " +
+    if (cells.size() != n_cells) {
+      setErr(err, where + "expected " + std::to_string(n_cells) + " columns, got " +
                       std::to_string(cells.size()));
       return false;
     }
-    double v[kCount] = {0, 0, 0, 0, 1, 0, 0, 0, 0};
-    for (int c = 0; c < kCount; ++c) {
-      if (col_of[c] < 0) continue;
-      if (!parseNumber(cells[static_cast<std::size_t>(col_of[c])], &v[c])) {
-        setErr(err, where + "column '" + kColumnNames[c] + "': not a finite number: '" +
-                        cells[static_cast<std::size_t>(col_of[c])] + "'");
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (col_of[c] < 0) {
+        values[c] = columns[c].fallback;
+        continue;
+      }
+      const std::string& cell = cells[static_cast<std::size_t>(col_of[c])];
+      if (!parseNumber(cell, &values[c])) {
+        setErr(err, where + "column '" + columns[c].name + "': not a finite number: '" + cell +
+                        "'");
         return false;
       }
     }
+    std::string why;
+    if (!row(values.data(), line_no, &why)) {
+      setErr(err, where + why);
+      return false;
+    }
+  }
+  if (in.bad()) {
+    setErr(err, "read error on " + path);
+    return false;
+  }
+  if (!have_header) {
+    setErr(err, path + ": no header line naming the columns (need " + need + ")");
+    return false;
+  }
+  return true;
+}
+
+bool readTrainingSetCsv(const std::string& path, std::vector<TrainingSample>* samples,
+                        std::string* err) {
+  enum { kRange, kIncidence, kRemission, kLabel, kProbability, kX, kY, kZ, kStamp };
+  static const std::vector<CsvColumn> columns = {
+      {"range", true, 0.0},        {"incidence", true, 0.0}, {"remission", true, 0.0},
+      {"label", true, 0.0},        {"probability", false, 1.0}, {"x", false, 0.0},
+      {"y", false, 0.0},           {"z", false, 0.0},        {"stamp", false, 0.0}};
+  std::vector<TrainingSample> out;
+  const auto row = [&out](const double* v, std::size_t, std::string* why) {
     if (v[kLabel] != 0.0 && v[kLabel] != 1.0) {
-      setErr(err, where + "label must be 0 (street) or 1 (vegetation)");
+      *why = "label must be 0 (street) or 1 (vegetation)";
       return false;
     }
     TrainingSample s;
@@ -133,15 +166,9 @@ bool readTrainingSetCsv(const std::string& path, std::vector<TrainingSample>* sa
     s.z = static_cast<float>(v[kZ]);
     s.stamp = v[kStamp];
     out.push_back(s);
-  }
-  if (in.bad()) {
-    setErr(err, "read error on " + path);
-    return false;
-  }
-  if (!have_header) {
-    setErr(err, path + ": no header line (need range,incidence,remission,label)");
-    return false;
-  }
+    return true;
+  };
+  if (!readCsvByName(path, columns, row, err)) return false;
   samples->insert(samples->end(), out.begin(), out.end());
   return true;
 }

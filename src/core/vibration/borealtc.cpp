@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <dirent.h>
-#include <fstream>
+#include <cstdlib>
 #include <map>
-#include <sstream>
+#include <utility>
+
+#include "vegetation_nav/core/io/training_set.hpp"
 
 namespace vegetation_nav {
 
@@ -24,42 +26,19 @@ int borealTerrainLabel(const std::string& t) {
 
 namespace {
 
-bool readCsv(const std::string& path, std::size_t cols, std::vector<std::vector<double>>* rows,
-             std::string* err) {
-  std::ifstream in(path);
-  if (!in) {
-    if (err) *err = "cannot open " + path;
-    return false;
-  }
-  std::string line;
-  std::size_t lineno = 0;
-  rows->clear();
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (lineno == 1 && line.find("time") != std::string::npos) continue;  // header
-    std::vector<double> r;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0' || !std::isfinite(v)) {
-        if (err) *err = path + ":" + std::to_string(lineno) + ": bad number '" + cell + "'";
-        return false;
-      }
-      r.push_back(v);
-    }
-    if (r.size() != cols) {
-      if (err)
-        *err = path + ":" + std::to_string(lineno) + ": expected " + std::to_string(cols) +
-               " columns, got " + std::to_string(r.size());
-      return false;
-    }
-    rows->push_back(std::move(r));
-  }
-  return true;
+/// Number N of a run file named <kind>_<N>.csv (N: 1-9 decimal digits, any zero padding);
+/// -1 for any other name.
+int runNumber(const std::string& name, const std::string& kind) {
+  const std::string prefix = kind + "_", suffix = ".csv";
+  if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+    return -1;
+  const std::string digits =
+      name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  if (digits.empty() || digits.size() > 9 ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
+  return std::atoi(digits.c_str());
 }
 
 }  // namespace
@@ -70,37 +49,58 @@ bool loadBorealRun(const std::string& imu_csv, const std::string& pro_csv, doubl
     if (err) *err = "wheel_track must be > 0";
     return false;
   }
-  std::vector<std::vector<double>> rows;
-  if (!readCsv(imu_csv, 7, &rows, err)) return false;
-  run->imu.clear();
-  run->imu.reserve(rows.size());
-  for (const auto& r : rows) {
-    VibrationImuSample s;
-    s.stamp = r[0];
-    s.gyro[0] = r[1];
-    s.gyro[1] = r[2];
-    s.gyro[2] = r[3];
-    s.acc[0] = r[4];
-    s.acc[1] = r[5];
-    s.acc[2] = r[6];
-    run->imu.push_back(s);
-  }
-  if (!readCsv(pro_csv, 5, &rows, err)) return false;
-  run->odom.clear();
-  run->odom.reserve(rows.size());
-  for (const auto& r : rows) {
-    VibrationOdomSample o;
-    o.stamp = r[0];
-    o.v = 0.5 * (r[3] + r[4]);
-    o.w = (r[4] - r[3]) / wheel_track;
-    run->odom.push_back(o);
-  }
+  static const std::vector<CsvColumn> imu_columns = {{"time"}, {"wx"}, {"wy"}, {"wz"},
+                                                     {"ax"},   {"ay"}, {"az"}};
+  std::vector<VibrationImuSample> imu;
+  const bool imu_ok = readCsvByName(
+      imu_csv, imu_columns,
+      [&imu](const double* r, std::size_t, std::string*) {
+        VibrationImuSample s;
+        s.stamp = r[0];
+        s.gyro[0] = r[1];
+        s.gyro[1] = r[2];
+        s.gyro[2] = r[3];
+        s.acc[0] = r[4];
+        s.acc[1] = r[5];
+        s.acc[2] = r[6];
+        imu.push_back(s);
+        return true;
+      },
+      err);
+  if (!imu_ok) return false;
+  // Wheel speeds by name: another recording of the same robot writes time,velL,velR,curL,curR.
+  static const std::vector<CsvColumn> pro_columns = {{"time"}, {"velL"}, {"velR"}};
+  std::vector<VibrationOdomSample> odom;
+  const bool pro_ok = readCsvByName(
+      pro_csv, pro_columns,
+      [&odom, wheel_track](const double* r, std::size_t, std::string*) {
+        VibrationOdomSample o;
+        o.stamp = r[0];
+        o.v = 0.5 * (r[1] + r[2]);
+        o.w = (r[2] - r[1]) / wheel_track;
+        odom.push_back(o);
+        return true;
+      },
+      err);
+  if (!pro_ok) return false;
+  run->imu.swap(imu);
+  run->odom.swap(odom);
   return true;
 }
 
 bool loadBorealTc(const std::string& root, const std::vector<std::string>& terrains,
-                  double wheel_track, std::vector<BorealRun>* runs, std::string* err) {
+                  double wheel_track, std::vector<BorealRun>* runs, std::string* err,
+                  std::vector<std::string>* warnings) {
   runs->clear();
+  // Without a list to report into, what would be a warning is an error.
+  auto report = [&](const std::string& msg) {
+    if (warnings) {
+      warnings->push_back(msg);
+      return true;
+    }
+    if (err) *err = msg;
+    return false;
+  };
   for (const std::string& t : terrains) {
     const std::string dir = root + "/" + t;
     DIR* d = opendir(dir.c_str());
@@ -108,27 +108,50 @@ bool loadBorealTc(const std::string& root, const std::vector<std::string>& terra
       if (err) *err = "cannot open directory " + dir;
       return false;
     }
-    std::vector<int> idx;
-    while (dirent* e = readdir(d)) {
-      int n = -1;
-      char tail[8] = {0};
-      if (std::sscanf(e->d_name, "imu_%d.%4s", &n, tail) == 2 && std::string(tail) == "csv")
-        idx.push_back(n);
-    }
+    std::vector<std::string> names;
+    while (dirent* e = readdir(d)) names.push_back(e->d_name);
     closedir(d);
-    std::sort(idx.begin(), idx.end());
-    for (int n : idx) {
-      char num[16];
-      std::snprintf(num, sizeof(num), "%02d", n);
-      const std::string imu = dir + "/imu_" + num + ".csv", pro = dir + "/pro_" + num + ".csv";
-      if (!std::ifstream(pro).good()) continue;
+    std::sort(names.begin(), names.end());
+    std::map<int, std::pair<std::string, std::string>> files;  // run -> (imu, pro) file names
+    for (const std::string& name : names) {
+      for (const char* kind : {"imu", "pro"}) {
+        if (name.compare(0, 4, std::string(kind) + "_") != 0) continue;
+        const int n = runNumber(name, kind);
+        if (n < 0) {
+          if (!report(dir + "/" + name + ": not named " + kind + "_<number>.csv, ignored"))
+            return false;
+          continue;
+        }
+        std::string& slot = kind[0] == 'i' ? files[n].first : files[n].second;
+        if (!slot.empty()) {
+          if (err)
+            *err = dir + ": two " + kind + " files for run " + std::to_string(n) + ": " + slot +
+                   " and " + name;
+          return false;
+        }
+        slot = name;
+      }
+    }
+    std::size_t paired = 0;
+    for (const auto& f : files) {
+      const std::string& imu = f.second.first;
+      const std::string& pro = f.second.second;
+      if (imu.empty() || pro.empty()) {
+        const std::string& have = imu.empty() ? pro : imu;
+        if (!report(dir + "/" + have + " has no " + (imu.empty() ? "imu" : "pro") + "_" +
+                    std::to_string(f.first) + ".csv partner (any zero padding): run skipped"))
+          return false;
+        continue;
+      }
       BorealRun r;
       r.terrain = t;
-      r.index = n;
+      r.index = f.first;
       r.label = borealTerrainLabel(t);
-      if (!loadBorealRun(imu, pro, wheel_track, &r, err)) return false;
+      if (!loadBorealRun(dir + "/" + imu, dir + "/" + pro, wheel_track, &r, err)) return false;
       runs->push_back(std::move(r));
+      ++paired;
     }
+    if (paired == 0 && !report(dir + ": no paired imu_N.csv / pro_N.csv runs")) return false;
   }
   if (runs->empty()) {
     if (err) *err = "no runs found under " + root;

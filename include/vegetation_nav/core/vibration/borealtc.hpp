@@ -1,7 +1,10 @@
 #pragma once
 /// @file Loader for the BorealTC dataset (LaRocque et al. 2024; Husky A200, 100 Hz IMU, wheel
-/// speeds ~6.5 Hz): <root>/<TERRAIN>/imu_NN.csv (time,wx,wy,wz,ax,ay,az) and pro_NN.csv
-/// (time,curL,curR,velL,velR). A run is the pair imu_NN/pro_NN; runs lacking either are skipped.
+/// speeds ~6.5 Hz) and other recordings of the same robot: <root>/<TERRAIN>/imu_N.csv (columns
+/// time, wx, wy, wz [rad/s], ax, ay, az [m/s^2]) and pro_N.csv (time, velL, velR [m/s]; motor
+/// currents curL, curR and any other column are ignored). Columns are taken by header name
+/// (readCsvByName), in any order. A run is the pair imu_N / pro_N with the same number N,
+/// whatever its zero padding (imu_1.csv pairs with pro_01.csv).
 #include <string>
 #include <vector>
 
@@ -22,14 +25,20 @@ struct BorealRun {
 /// Label of a terrain directory: 0 paved, 1 soft, -1 not part of the binary task.
 int borealTerrainLabel(const std::string& terrain);
 
-/// Parses one run. Rows that are malformed or non-finite are an error (with file and line).
+/// Parses one run. A missing column (named), a malformed or non-finite row (file:line) is an
+/// error.
 bool loadBorealRun(const std::string& imu_csv, const std::string& pro_csv, double wheel_track,
                    BorealRun* run, std::string* err);
 
 /// Loads every paired run of the given terrains, sorted by (terrain, index).
-/// wheel_track [m]: Husky A200 = 0.555.
+/// wheel_track [m]: Husky A200 = 0.555. A file without its partner (imu_4.csv but no pro_4.csv,
+/// or the reverse), a file named imu_* / pro_* that is not <kind>_<number>.csv, and a terrain
+/// without runs are reported in *warnings, one line each, naming the file; with
+/// warnings == nullptr they are errors instead, so nothing is ever skipped in silence. Two files
+/// for the same run (imu_1.csv and imu_01.csv) are an error. No run at all is an error.
 bool loadBorealTc(const std::string& root, const std::vector<std::string>& terrains,
-                  double wheel_track, std::vector<BorealRun>* runs, std::string* err);
+                  double wheel_track, std::vector<BorealRun>* runs, std::string* err,
+                  std::vector<std::string>* warnings = nullptr);
 
 /// The documented split BY RUN: within each terrain, runs sorted by index alternate
 /// train, test, train, test, ... (the 1st, 3rd, 5th... run train). Deterministic; no window of
