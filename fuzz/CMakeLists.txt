@@ -13,7 +13,7 @@ set(VEGNAV_FUZZ_TIME 30 CACHE STRING "[s] ctest run time per fuzz target")
 set(VEGNAV_FUZZ_model_loader
     learning/svm.cpp learning/svm_train.cpp learning/svm_model_io.cpp learning/platt.cpp
     learning/feature_scaling.cpp io/training_set.cpp io/key_value_file.cpp io/atomic_file.cpp
-    remission/remission_classifier.cpp)
+    remission/remission_classifier.cpp remission/remission_lut.cpp)
 
 # <libsvm/svm.h>: add its parent only when it is not a default system directory (-isystem
 # /usr/include breaks libstdc++'s #include_next).

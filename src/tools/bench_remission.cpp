@@ -1,13 +1,19 @@
 // Benchmarks the remission classifier's lookup table against exact libsvm evaluation on one
-// simulated sweep set: prints lut_points_per_s, libsvm_points_per_s, lut_speedup and
-// lut_label_agreement (share of classified points where table and SVM agree on the label).
-//   bench_remission [--model PREFIX] [--seed N] [--sweeps N]
-// Without --model a model is trained on a training world (seed N+100, coarse grid).
+// simulated sweep set: prints lut_points_per_s, libsvm_points_per_s, lut_speedup,
+// lut_label_agreement (share of classified points where table and SVM agree on the label) and
+// lut_probability_max_abs_error, plus a check on uniform random points over the covered box
+// (lut_box_label_agreement: the table against the SVM wherever it may be asked).
+//   bench_remission [--model PREFIX] [--scenario NAME] [--seed N] [--sweeps N] [--save PREFIX]
+//                   [--logit-table] [--lut-nodes R,I,M] [--no-refine]
+// Without --model a model is trained on a training world (seed N+100, coarse grid); --save
+// writes it. --model takes any saved remission model (e.g. the demo's campus_model, with
+// --scenario campus for sweeps of the world it was made for).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -25,7 +31,13 @@ double now() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model;
+  std::string model, save, scenario = "test";
+  bool refine = true;
+  const RemissionClassifierConfig defaults;
+  double refine_band = defaults.lut_refine_band, refine_error = defaults.lut_refine_error,
+         refine_boundary_error = defaults.lut_refine_boundary_error,
+         refine_mb = defaults.lut_refine_max_mb;
+  int refine_factor = defaults.lut_refine_max_factor;
   uint64_t seed = 1;
   std::size_t n_sweeps = 20;
   bool logit_table = false;
@@ -39,6 +51,22 @@ int main(int argc, char** argv) {
       seed = vegetation_nav::tools::argUint(next());
     else if (a == "--sweeps")
       n_sweeps = vegetation_nav::tools::argUint(next());
+    else if (a == "--scenario")
+      scenario = next();
+    else if (a == "--save")
+      save = next();
+    else if (a == "--no-refine")
+      refine = false;
+    else if (a == "--refine-band")
+      refine_band = vegetation_nav::tools::argDouble(next());
+    else if (a == "--refine-error")
+      refine_error = vegetation_nav::tools::argDouble(next());
+    else if (a == "--refine-boundary-error")
+      refine_boundary_error = vegetation_nav::tools::argDouble(next());
+    else if (a == "--refine-factor")
+      refine_factor = vegetation_nav::tools::argInt(next());
+    else if (a == "--refine-mb")
+      refine_mb = vegetation_nav::tools::argDouble(next());
     else if (a == "--logit-table")
       logit_table = true;
     else if (a == "--lut-nodes") {
@@ -50,8 +78,9 @@ int main(int argc, char** argv) {
     }
     else {
       std::fprintf(stderr,
-                   "usage: bench_remission [--model PREFIX] [--seed N] [--sweeps N] "
-                   "[--logit-table] [--lut-nodes R,I,M]\n");
+                   "usage: bench_remission [--model PREFIX] [--scenario NAME] [--seed N] "
+                   "[--sweeps N] [--save PREFIX] [--logit-table] [--lut-nodes R,I,M] "
+                   "[--no-refine]\n");
       return a == "-h" || a == "--help" ? 0 : 2;
     }
   }
@@ -59,7 +88,7 @@ int main(int argc, char** argv) {
   // ---- the sweep set ----
   std::vector<Sweep> sweeps;
   SimSweepConfig sc;
-  sc.scenario = "test";
+  sc.scenario = scenario;
   sc.seed = seed;
   sc.max_sweeps = n_sweeps;
   if (!simulateSweeps(
@@ -71,6 +100,12 @@ int main(int argc, char** argv) {
   // ---- the model ----
   RemissionClassifierConfig rc;
   rc.lut_interpolate_logit = logit_table;
+  rc.lut_refine = refine;
+  rc.lut_refine_band = refine_band;
+  rc.lut_refine_error = refine_error;
+  rc.lut_refine_boundary_error = refine_boundary_error;
+  rc.lut_refine_max_factor = refine_factor;
+  rc.lut_refine_max_mb = refine_mb;
   if (nodes[0] > 0) {
     rc.lut_range_nodes = nodes[0];
     rc.lut_incidence_nodes = nodes[1];
@@ -82,8 +117,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   RemissionClassifier clf(rc);
+  // The same model in a table without refined cells, to show what refinement costs.
+  RemissionClassifierConfig rc_plain = rc;
+  rc_plain.lut_refine = false;
+  RemissionClassifier plain(rc_plain);
   if (!model.empty()) {
-    if (!clf.load(model, &err)) {
+    if (!clf.load(model, &err) || !plain.load(model, &err)) {
       std::fprintf(stderr, "bench_remission: %s\n", err.c_str());
       return 1;
     }
@@ -113,7 +152,14 @@ int main(int argc, char** argv) {
     c.log2_step = 2;
     c.max_train_samples = 20000;
     std::shared_ptr<const SvmClassifier> svm(SvmClassifier::train(X, y, c, nullptr, &err));
-    if (!svm || !clf.setModel(svm, &err)) {
+    if (!svm || !clf.setModel(svm, &err) || !plain.setModel(svm, &err)) {
+      std::fprintf(stderr, "bench_remission: %s\n", err.c_str());
+      return 1;
+    }
+    if (!save.empty() &&
+        !svm->save(save,
+                   RemissionClassifier::modelMetadata(info.sensor, info.platform, rc.max_range),
+                   &err)) {
       std::fprintf(stderr, "bench_remission: %s\n", err.c_str());
       return 1;
     }
@@ -148,20 +194,25 @@ int main(int argc, char** argv) {
   // Five rounds alternate the table and libsvm (so load on a shared machine hits both alike);
   // each rate is the best round's. libsvm runs on successive slices of the same points.
   const SvmClassifier& svm = *clf.svm();
-  double sink = 0.0, lut_rate = 0.0, svm_rate = 0.0;
+  double sink = 0.0, lut_rate = 0.0, plain_rate = 0.0, svm_rate = 0.0;
   std::vector<double> exact;
   exact.reserve(q.size());
+  std::vector<float> plain_out(q.size());
   for (int round = 0; round < 5; ++round) {
-    std::size_t n = 0;
-    const double a0 = now();
-    double a1 = a0;
-    while (a1 - a0 < 0.2) {
-      clf.probabilityLut(rim.data(), q.size(), lut_out.data());
-      sink += lut_out[n % q.size()];
-      n += q.size();
-      a1 = now();
+    for (RemissionClassifier* c : {&clf, &plain}) {
+      std::vector<float>& out = c == &clf ? lut_out : plain_out;
+      std::size_t n = 0;
+      const double a0 = now();
+      double a1 = a0;
+      while (a1 - a0 < 0.2) {
+        c->probabilityLut(rim.data(), q.size(), out.data());
+        sink += out[n % q.size()];
+        n += q.size();
+        a1 = now();
+      }
+      double& rate = c == &clf ? lut_rate : plain_rate;
+      rate = std::max(rate, n / (a1 - a0));
     }
-    lut_rate = std::max(lut_rate, n / (a1 - a0));
     if (exact.size() >= q.size()) continue;
     const std::size_t start = exact.size();
     const double b0 = now();
@@ -197,8 +248,12 @@ int main(int argc, char** argv) {
     sweep_n += all_points;
     t3 = now();
   }
-  std::size_t agree = 0;
-  double max_abs = 0.0, sum_abs = 0.0;
+  std::size_t agree = 0, plain_agree = 0;
+  double max_abs = 0.0, sum_abs = 0.0, plain_max_abs = 0.0;
+  for (std::size_t k = 0; k < exact.size(); ++k) {
+    plain_agree += (plain_out[k] >= 0.5f) == (exact[k] >= 0.5);
+    plain_max_abs = std::max(plain_max_abs, std::fabs(plain_out[k] - exact[k]));
+  }
 
   for (std::size_t k = 0; k < exact.size(); ++k) {
     const double pl = lut_out[k];
@@ -206,7 +261,28 @@ int main(int argc, char** argv) {
     max_abs = std::max(max_abs, std::fabs(pl - exact[k]));
     sum_abs += std::fabs(pl - exact[k]);
   }
+  // Uniform random points over the box, where the model is covered: the table must hold
+  // everywhere it may be asked, not only where this sweep set's points fall.
   const RemissionFeatureBox& b = clf.box();
+  std::size_t box_n = 0, box_agree = 0;
+  double box_max_abs = 0.0;
+  {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int k = 0; k < 200000; ++k) {
+      float x[3];
+      for (int j = 0; j < 3; ++j)
+        x[j] = static_cast<float>(b.min[j] + u(rng) * (b.max[j] - b.min[j]));
+      RemissionOutcome o;
+      const double pl = clf.probabilityLut(x[0], x[1], x[2], &o);
+      if (o != RemissionOutcome::Classified) continue;
+      const double xd[3] = {x[0], x[1], x[2]};
+      const double pe = svm.probability(xd);
+      ++box_n;
+      box_agree += (pl >= 0.5) == (pe >= 0.5);
+      box_max_abs = std::max(box_max_abs, std::fabs(pl - pe));
+    }
+  }
   std::printf("sweeps: %zu\nsweep_points: %zu\nclassified_points: %zu\n", sweeps.size(), all_points,
               q.size());
   std::printf("support_vectors: %zu\n", clf.svm()->supportVectors());
@@ -214,6 +290,8 @@ int main(int argc, char** argv) {
   std::printf("lut_nodes: %dx%dx%d\nlut_bytes: %zu\nlut_build_s: %.3f\n", rc.lut_range_nodes,
               rc.lut_incidence_nodes, rc.lut_remission_nodes, clf.lutBytes(),
               clf.lutBuildSeconds());
+  std::printf("lut_refined_cells: %zu\nlut_exact_cells: %zu\nlut_cells: %zu\nlut_refine_bytes: %zu\n",
+              clf.lutRefinedCells(), clf.lutExactCells(), clf.lutCells(), clf.lutRefineBytes());
   std::printf("lut_cell_range_m: %.4f\nlut_cell_incidence_rad: %.4f\nlut_cell_remission: %.2f\n",
               (b.max[0] - b.min[0]) / (rc.lut_range_nodes - 1),
               (b.max[1] - b.min[1]) / (rc.lut_incidence_nodes - 1),
@@ -223,10 +301,24 @@ int main(int argc, char** argv) {
   std::printf("classify_sweep_points_per_s: %.0f\n", sweep_n / (t3 - t2));
   std::printf("libsvm_points_per_s: %.0f\n", svm_rate);
   std::printf("libsvm_points_timed: %zu\n", exact.size());
+  std::size_t kind[3] = {0, 0, 0};
+  for (const Q& p : q) {
+    const int k = clf.lutCellKind(p.r, p.i, p.m);
+    if (k >= 0) ++kind[k];
+  }
+  std::printf("lut_points_in_refined_cells: %.6f\nlut_points_in_exact_cells: %.6f\n",
+              static_cast<double>(kind[1]) / q.size(), static_cast<double>(kind[2]) / q.size());
   std::printf("lut_speedup: %.1f\n", lut_rate / svm_rate);
+  std::printf("lut_unrefined_points_per_s: %.0f\nlut_unrefined_speedup: %.1f\n", plain_rate,
+              plain_rate / svm_rate);
+  std::printf("lut_unrefined_label_agreement: %.6f\nlut_unrefined_probability_max_abs_error: %.5f\n",
+              static_cast<double>(plain_agree) / exact.size(), plain_max_abs);
   std::printf("lut_label_agreement: %.6f\n", static_cast<double>(agree) / exact.size());
   std::printf("lut_probability_max_abs_error: %.5f\n", max_abs);
   std::printf("lut_probability_mean_abs_error: %.6f\n", sum_abs / exact.size());
+  std::printf("lut_box_points: %zu\nlut_box_label_agreement: %.6f\n"
+              "lut_box_probability_max_abs_error: %.5f\n",
+              box_n, box_n ? static_cast<double>(box_agree) / box_n : 0.0, box_max_abs);
   std::fprintf(stderr, "(checksum %g)\n", sink);
   return 0;
 }

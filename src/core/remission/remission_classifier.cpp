@@ -1,23 +1,21 @@
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
-#include <thread>
+
+#include "remission_lut.hpp"
 
 namespace vegetation_nav {
 namespace {
 void setErr(std::string* err, const std::string& msg) {
   if (err) *err = msg;
 }
-inline double sigmoid(double z) {
-  return z >= 0 ? 1.0 / (1.0 + std::exp(-z)) : std::exp(z) / (1.0 + std::exp(z));
-}
+using remission_lut::sigmoid;
 
 int binOf(double v, double lo, double hi, int n) {
   const int k = static_cast<int>((v - lo) / (hi - lo) * n);
@@ -216,6 +214,18 @@ bool RemissionClassifierConfig::validate(std::string* why) const {
   if (static_cast<double>(lut_range_nodes) * lut_incidence_nodes * lut_remission_nodes > 64e6)
     return fail("lookup table larger than 64M nodes");
   if (lut_threads < 1 || lut_threads > 256) return fail("lut_threads must be in [1, 256]");
+  if (!(lut_nodes_per_length_scale >= 0.0 && lut_nodes_per_length_scale <= 64.0))
+    return fail("lut_nodes_per_length_scale must be in [0, 64]");
+  if (!(lut_refine_boundary_error > 0.0 && lut_refine_boundary_error < 0.5) ||
+      !(lut_refine_error > 0.0 && lut_refine_error < 0.5))
+    return fail("lut_refine_boundary_error and lut_refine_error must be in (0, 0.5)");
+  if (!(lut_refine_band >= 0.0 && lut_refine_band < 0.5))
+    return fail("lut_refine_band must be in [0, 0.5)");
+  if (lut_refine_max_factor < 2 || lut_refine_max_factor > 64 ||
+      (lut_refine_max_factor & (lut_refine_max_factor - 1)) != 0)
+    return fail("lut_refine_max_factor must be a power of 2 in [2, 64]");
+  if (!(lut_refine_max_mb >= 0.0 && lut_refine_max_mb <= 32.0))
+    return fail("lut_refine_max_mb must be in [0, 32]");
   return true;
 }
 
@@ -293,7 +303,12 @@ bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,
     return false;
   }
   std::vector<float> lut;
+  remission_lut::Refinement refined;
   int n[3] = {config_.lut_range_nodes, config_.lut_incidence_nodes, config_.lut_remission_nodes};
+  // A table too coarse for the model's length scale would interpolate features it cannot
+  // see: it gets more nodes, and a model no table within the limit resolves gets none (every
+  // point is evaluated exactly).
+  const bool table = config_.use_lut && remission_lut::tableNodes(*svm, box, config_, n);
   double lo[3], step[3], inv[3];
   for (int j = 0; j < 3; ++j) {
     lo[j] = box.min[j];
@@ -301,75 +316,7 @@ bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,
     inv[j] = 1.0 / step[j];
   }
   const auto t0 = std::chrono::steady_clock::now();
-  if (config_.use_lut) {
-    // The RBF kernel factorizes over features, exp(-g|x-s|^2) = prod_j exp(-g (x_j - s_j)^2),
-    // so on a grid the per-axis factors are tabulated once and each node costs one dot
-    // product over the coverage vectors instead of |SV| exponentials.
-    const std::size_t nsv = svm->supportVectors();
-    std::vector<double> sv(nsv * 3), coef(nsv);
-    double rho = 0.0;
-    svm->exportRbf(&sv, &coef, &rho);
-    const double gamma = svm->gamma();
-    std::vector<double> e[3];  // e[j][node * nsv + i]
-    for (int j = 0; j < 3; ++j) {
-      e[j].resize(static_cast<std::size_t>(n[j]) * nsv);
-      const double span = s.max[static_cast<std::size_t>(j)] - s.min[static_cast<std::size_t>(j)];
-      for (int k = 0; k < n[j]; ++k) {
-        const double x = lo[j] + k * step[j];
-        const double xs = span > 0 ? (x - s.min[static_cast<std::size_t>(j)]) / span : 0.0;
-        for (std::size_t i = 0; i < nsv; ++i) {
-          const double d = xs - sv[i * 3 + static_cast<std::size_t>(j)];
-          e[j][static_cast<std::size_t>(k) * nsv + i] = std::exp(-gamma * d * d);
-        }
-      }
-    }
-    const std::size_t plane = static_cast<std::size_t>(n[1]) * n[2];
-    lut.resize(static_cast<std::size_t>(n[0]) * plane);
-    std::atomic<int> next{0};
-    const bool logit = config_.lut_interpolate_logit;
-    const double A = svm->plattA(), B = svm->plattB();
-    auto worker = [&]() {
-      std::vector<double> w(nsv);
-      for (int ir; (ir = next.fetch_add(1)) < n[0];) {
-        const double* e0 = &e[0][static_cast<std::size_t>(ir) * nsv];
-        for (int ii = 0; ii < n[1]; ++ii) {
-          const double* e1 = &e[1][static_cast<std::size_t>(ii) * nsv];
-          for (std::size_t i = 0; i < nsv; ++i) w[i] = coef[i] * e0[i] * e1[i];
-          for (int im = 0; im < n[2]; ++im) {
-            const double* e2 = &e[2][static_cast<std::size_t>(im) * nsv];
-            double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-            std::size_t i = 0;
-            for (; i + 4 <= nsv; i += 4) {
-              a0 += w[i] * e2[i];
-              a1 += w[i + 1] * e2[i + 1];
-              a2 += w[i + 2] * e2[i + 2];
-              a3 += w[i + 3] * e2[i + 3];
-            }
-            for (; i < nsv; ++i) a0 += w[i] * e2[i];
-            const double f = (a0 + a1) + (a2 + a3) - rho;
-            const double z = -(A * f + B);
-            // Nodes with no training data around them hold NaN: any cell touching one
-            // interpolates to NaN, which the lookup reports as Uncovered at no extra cost. A
-            // node is known if the centre of any of its 8 cells lies in a covered bin, so
-            // every cell whose centre is covered stays usable (the table's coverage is the
-            // bin mask grown by at most one cell).
-            bool known = coverage.empty();
-            for (int c = 0; c < 8 && !known; ++c)
-              known = coverage.contains(lo[0] + (ir + ((c & 1) ? 0.5 : -0.5)) * step[0],
-                                        lo[1] + (ii + ((c & 2) ? 0.5 : -0.5)) * step[1],
-                                        lo[2] + (im + ((c & 4) ? 0.5 : -0.5)) * step[2]);
-            lut[static_cast<std::size_t>(ir) * plane + static_cast<std::size_t>(ii) * n[2] +
-                static_cast<std::size_t>(im)] =
-                known ? static_cast<float>(logit ? z : sigmoid(z))
-                      : std::numeric_limits<float>::quiet_NaN();
-          }
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 0; t < config_.lut_threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
+  if (table) remission_lut::buildTable(*svm, config_, coverage, n, lo, step, &lut, &refined);
   lut_build_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   svm_ = std::move(svm);
   metadata_ = md;
@@ -390,7 +337,16 @@ bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,
   lut_stride_[1] = static_cast<std::size_t>(n[2]);
   lut_stride_[0] = static_cast<std::size_t>(n[2]) * static_cast<std::size_t>(n[1]);
   lut_.swap(lut);
+  lut_sub_.swap(refined.values);
+  lut_sub_code_.swap(refined.code);
+  lut_refined_cells_ = refined.refined;
+  lut_exact_cells_ = refined.exact;
   return true;
+}
+
+std::size_t RemissionClassifier::lutCells() const {
+  return lut_.empty() ? 0
+                      : static_cast<std::size_t>(lut_n_[0] - 1) * (lut_n_[1] - 1) * (lut_n_[2] - 1);
 }
 
 RemissionOutcome RemissionClassifier::gate(double r, double i, double m) const {
@@ -425,6 +381,11 @@ inline float RemissionClassifier::lutInside(float range, float incidence, float 
   const std::size_t s1 = lut_stride_[1], s0 = lut_stride_[0];
   const float* c = lut_.data() + static_cast<std::size_t>(k0) * s0 +
                    static_cast<std::size_t>(k1) * s1 + static_cast<std::size_t>(k2);
+  uint32_t flag;
+  std::memcpy(&flag, c, sizeof flag);
+  if (__builtin_expect(flag & 1u, 0))
+    return lutFine(static_cast<std::size_t>(c - lut_.data()), w0, w1, w2, range, incidence,
+                   remission);
   const float c00 = c[0] + w2 * (c[1] - c[0]);
   const float c01 = c[s1] + w2 * (c[s1 + 1] - c[s1]);
   const float c10 = c[s0] + w2 * (c[s0 + 1] - c[s0]);
@@ -433,6 +394,53 @@ inline float RemissionClassifier::lutInside(float range, float incidence, float 
   const float c1 = c10 + w1 * (c11 - c10);
   const float val = c0 + w0 * (c1 - c0);
   return config_.lut_interpolate_logit ? 1.0f / (1.0f + std::exp(-val)) : val;
+}
+
+int RemissionClassifier::lutCellKind(float range, float incidence, float remission) const {
+  if (lut_.empty() || !insideBoxF(range, incidence, remission)) return -1;
+  const float u[3] = {range * lut_inv_step_f_[0] - lut_off_f_[0],
+                      incidence * lut_inv_step_f_[1] - lut_off_f_[1],
+                      remission * lut_inv_step_f_[2] - lut_off_f_[2]};
+  std::size_t node = 0;
+  for (int j = 0; j < 3; ++j) {
+    const int k = std::max(0, std::min(static_cast<int>(u[j]), lut_n_[j] - 2));
+    node += static_cast<std::size_t>(k) * (j == 0 ? lut_stride_[0] : j == 1 ? lut_stride_[1] : 1);
+  }
+  uint32_t flag;
+  std::memcpy(&flag, &lut_[node], sizeof flag);
+  if (!(flag & 1u)) return 0;
+  return (lut_sub_code_[node] & remission_lut::CellCode::kExact) ? 2 : 1;
+}
+
+// A refined cell (see lut_refine): trilinear interpolation in its sub-table, or the SVM.
+float RemissionClassifier::lutFine(std::size_t node, float w0, float w1, float w2, float range,
+                                   float incidence, float remission) const {
+  using remission_lut::CellCode;
+  const uint32_t code = lut_sub_code_[node];
+  if (code & CellCode::kExact) {
+    const double x[3] = {range, incidence, remission};
+    return static_cast<float>(svm_->probability(x));
+  }
+  const int r0 = CellCode::r(code, 0), r1 = CellCode::r(code, 1), r2 = CellCode::r(code, 2);
+  const float u0 = w0 * static_cast<float>(r0), u1 = w1 * static_cast<float>(r1),
+              u2 = w2 * static_cast<float>(r2);
+  const int k0 = std::max(0, std::min(static_cast<int>(u0), r0 - 1));
+  const int k1 = std::max(0, std::min(static_cast<int>(u1), r1 - 1));
+  const int k2 = std::max(0, std::min(static_cast<int>(u2), r2 - 1));
+  const float v0 = u0 - static_cast<float>(k0), v1 = u1 - static_cast<float>(k1),
+              v2 = u2 - static_cast<float>(k2);
+  const std::size_t s1 = static_cast<std::size_t>(r2) + 1,
+                    s0 = s1 * (static_cast<std::size_t>(r1) + 1);
+  const float* c = lut_sub_.data() + CellCode::offset(code) + static_cast<std::size_t>(k0) * s0 +
+                   static_cast<std::size_t>(k1) * s1 + static_cast<std::size_t>(k2);
+  const float c00 = c[0] + v2 * (c[1] - c[0]);
+  const float c01 = c[s1] + v2 * (c[s1 + 1] - c[s1]);
+  const float c10 = c[s0] + v2 * (c[s0 + 1] - c[s0]);
+  const float c11 = c[s0 + s1] + v2 * (c[s0 + s1 + 1] - c[s0 + s1]);
+  const float e0 = c00 + v1 * (c01 - c00);
+  const float e1 = c10 + v1 * (c11 - c10);
+  const float val = e0 + v0 * (e1 - e0);
+  return (code & CellCode::kLogit) ? 1.0f / (1.0f + std::exp(-val)) : val;
 }
 
 // The box in single precision, rounded inwards so that for float inputs the test is exactly

@@ -28,9 +28,29 @@ struct RemissionClassifierConfig {
   /// P = sigmoid(interpolated logit): smaller error where P saturates, about half the speed.
   bool lut_interpolate_logit = false;
   int lut_threads = 2;  ///< threads used to build the table at load
+  /// Nodes per RBF length scale l (in the model's scaled feature units) each axis gets at
+  /// least, whatever lut_*_nodes say, so that the table resolves the model (0 = only
+  /// lut_*_nodes). A model that would need more than 16M nodes gets no table: every point is
+  /// evaluated exactly (lutBytes() == 0).
+  double lut_nodes_per_length_scale = 3.0;
   /// true: points where the model's training data had no samples (its coverage mask, if the
   /// model carries one) get the prior. false: the SVM is trusted everywhere in the box.
   bool use_coverage = true;
+  /// Cells where trilinear interpolation of the table is not good enough get a finer
+  /// sub-table, built at load: the per-axis error of a cell is estimated from second
+  /// differences of its corners and from the exact value at its centre, and each axis is
+  /// subdivided by the power of 2 (up to lut_refine_max_factor) that brings it within the
+  /// tolerance (trilinear error ~ 1 / r^2). Cells that may hold the label boundary (P = 0.5
+  /// within their estimated error plus lut_refine_band) must meet lut_refine_boundary_error,
+  /// the others lut_refine_error. A boundary cell that would need more than the largest
+  /// factor, or that finds the lut_refine_max_mb budget spent, is evaluated exactly (libsvm).
+  /// The hot loop pays one bit test per point for all of this.
+  bool lut_refine = true;
+  double lut_refine_boundary_error = 0.005;  ///< [probability] near P = 0.5
+  double lut_refine_error = 0.02;            ///< [probability] elsewhere
+  double lut_refine_band = 0.01;             ///< [probability] extra margin of "near 0.5"
+  int lut_refine_max_factor = 8;             ///< subdivision per axis (power of 2, 2..64)
+  double lut_refine_max_mb = 16.0;           ///< [MB] memory budget of the sub-tables (<= 32)
   bool validate(std::string* why) const;
 };
 
@@ -145,8 +165,21 @@ class RemissionClassifier {
   const RemissionCoverage& coverage() const { return coverage_; }
   const SvmClassifier* svm() const { return svm_.get(); }
   const std::map<std::string, std::string>& metadata() const { return metadata_; }
+  /// Bytes of the main table (the refined cells' sub-tables: lutRefineBytes()).
   std::size_t lutBytes() const { return lut_.size() * sizeof(float); }
   double lutBuildSeconds() const { return lut_build_s_; }
+  /// Cells of the table with a finer sub-table, and cells evaluated exactly (see lut_refine).
+  std::size_t lutRefinedCells() const { return lut_refined_cells_; }
+  std::size_t lutExactCells() const { return lut_exact_cells_; }
+  std::size_t lutCells() const;  ///< all cells of the main table
+  int lutNodes(int axis) const { return lut_.empty() ? 0 : lut_n_[axis]; }  ///< per axis
+  /// How the table answers at a point: 0 interpolation, 1 a refined cell's sub-table, 2 exact
+  /// evaluation; -1 if the point is outside the table (or there is none).
+  int lutCellKind(float range, float incidence, float remission) const;
+  /// Sub-tables plus their cell index [bytes].
+  std::size_t lutRefineBytes() const {
+    return lut_sub_.size() * sizeof(float) + lut_sub_code_.size() * sizeof(uint32_t);
+  }
 
   /// The metadata keys train_remission writes (features, model_type) besides sensor/mounting,
   /// plus the coverage mask if given.
@@ -157,6 +190,8 @@ class RemissionClassifier {
  private:
   RemissionOutcome gate(double r, double i, double m) const;
   float lutInside(float range, float incidence, float remission) const;
+  float lutFine(std::size_t node, float w0, float w1, float w2, float range, float incidence,
+                float remission) const;
   bool insideBoxF(float r, float i, float m) const;
   bool install(std::shared_ptr<const SvmClassifier> svm,
                const std::map<std::string, std::string>& md, const RemissionCoverage& coverage,
@@ -172,7 +207,12 @@ class RemissionClassifier {
   float box_min_f_[3] = {0, 0, 0}, box_max_f_[3] = {-1, -1, -1};  ///< box_ for float inputs
   int lut_n_[3] = {0, 0, 0};
   std::size_t lut_stride_[2] = {0, 0};  ///< elements per range plane, per incidence row
-  std::vector<float> lut_;  ///< [ir][ii][im], remission fastest
+  std::vector<float> lut_;  ///< [ir][ii][im], remission fastest; bit 0 set = refined cell
+  /// Per node, for the cell it is the first corner of, if refined: where its sub-table is and
+  /// how it is divided (remission_lut::CellCode).
+  std::vector<uint32_t> lut_sub_code_;
+  std::vector<float> lut_sub_;  ///< sub-tables of the refined cells
+  std::size_t lut_refined_cells_ = 0, lut_exact_cells_ = 0;
   double lut_build_s_ = 0.0;
 };
 
