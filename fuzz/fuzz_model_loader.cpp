@@ -41,6 +41,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (svm->dims() == 3) {
     vegetation_nav::RemissionClassifierConfig c;
     c.lut_range_nodes = c.lut_incidence_nodes = c.lut_remission_nodes = 4;
+    c.lut_nodes_per_length_scale = 0.0;  // keep the table small, whatever the model's l
+    c.lut_refine_max_mb = 1.0;            // refined cells (and exact ones past this budget)
     c.lut_threads = 1;
     vegetation_nav::RemissionClassifier rc(c);
     // The training-coverage mask rides in the meta: parse it as RemissionClassifier::load does.
