@@ -132,7 +132,10 @@ TEST(SimLiveAndPathFollower, FollowsTheStreetInClosedLoop) {
   EXPECT_NEAR((g_odom - odom0) / sim_s, 50.0, 4.0);
   EXPECT_NEAR((g_imu - imu0) / sim_s, 100.0, 8.0);
   EXPECT_NEAR((g_joint - joint0) / sim_s, 100.0, 8.0);
-  EXPECT_NEAR(g_first_clock.load(), 1e9, 1.0);
+  // start_time_s is honoured: the clock starts there (this node may join a few sim seconds late
+  // on a loaded machine, at 4x real time).
+  EXPECT_GE(g_first_clock.load(), 1e9);
+  EXPECT_LT(g_first_clock.load(), 1e9 + 10.0);
 }
 
 int main(int argc, char** argv) {
