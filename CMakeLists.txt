@@ -21,7 +21,7 @@ endif()
 
 set(ROS_COMPONENTS roscpp nodelet pluginlib tf2 tf2_ros tf2_msgs message_filters
     sensor_msgs nav_msgs geometry_msgs visualization_msgs std_msgs diagnostic_updater
-    diagnostic_msgs rosbag std_srvs)
+    diagnostic_msgs rosbag std_srvs dynamic_reconfigure)
 find_package(catkin REQUIRED COMPONENTS ${ROS_COMPONENTS})
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
@@ -49,6 +49,15 @@ endif()
 if(VEGNAV_PLANNING_SOURCES)
   list(APPEND VEGNAV_CATKIN_LIBS vegetation_nav_planning)
 endif()
+
+# cfg/<Nodelet>Reconfigure.cfg: the values tuned at run time (docs/ros.md), served by
+# ros/reconfigure.hpp. Generated headers land in devel/include/vegetation_nav/.
+file(GLOB VEGNAV_CFG_FILES RELATIVE ${PROJECT_SOURCE_DIR} CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cfg/*.cfg)
+# The macro adds devel/include to every target of this directory; only the ROS glue needs it
+# (added below), and leaving the core's compile lines alone keeps their ccache entries.
+get_directory_property(VEGNAV_DIR_INCLUDES INCLUDE_DIRECTORIES)
+generate_dynamic_reconfigure_options(${VEGNAV_CFG_FILES})
+set_directory_properties(PROPERTIES INCLUDE_DIRECTORIES "${VEGNAV_DIR_INCLUDES}")
 
 catkin_package(
   INCLUDE_DIRS include
@@ -97,10 +106,12 @@ set_target_properties(${VEGNAV_CORE_LIBS} PROPERTIES
 file(GLOB VEGNAV_ROS_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/ros/*.cpp ${PROJECT_SOURCE_DIR}/src/nodelets/*.cpp)
 add_library(vegetation_nav_nodelets SHARED ${VEGNAV_ROS_SOURCES})
-target_include_directories(vegetation_nav_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+# The generated dynamic_reconfigure headers as system headers (-Werror is for our code).
+target_include_directories(vegetation_nav_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
+  ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(vegetation_nav_nodelets PUBLIC ${VEGNAV_CORE_LIBS} ${catkin_LIBRARIES})
 target_compile_options(vegetation_nav_nodelets PRIVATE ${VEGNAV_WARNINGS})
-add_dependencies(vegetation_nav_nodelets ${catkin_EXPORTED_TARGETS})
+add_dependencies(vegetation_nav_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_gencfg)
 
 # ---------------------------------------------------------------------------------------
 # Tools: every src/tools/<name>.cpp is `rosrun vegetation_nav <name>`.

@@ -30,6 +30,7 @@
   <depend>rosbag</depend>
   <depend>rosgraph_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>eigen</depend>
   <!-- rosdep keys: libsvm-dev and libfftw3 are in ros/rosdistro rosdep/base.yaml; octomap and
        ompl resolve to the ROS packages on Noetic (Debian here: liboctomap-dev, libompl-dev,

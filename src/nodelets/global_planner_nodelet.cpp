@@ -3,7 +3,9 @@
 // (when to replan, which path to keep) is the ROS-free planning::Replanner, the solve the
 // GlobalPlanner (OMPL). Callbacks only hand messages to a worker thread under a short lock
 // (the newest grid replaces an unprocessed one); the worker converts the grid, prepares the
-// cost field and solves, so map updates are never blocked by a solve.
+// cost field and solves, so map updates are never blocked by a solve. vegetation_weight is
+// reconfigurable (cfg/GlobalPlannerReconfigure.cfg): the worker re-prepares the last grid with
+// it, and the Replanner replans at once if the current path got much worse.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nodelet/nodelet.h>
@@ -20,10 +22,12 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <thread>
 
+#include "vegetation_nav/GlobalPlannerReconfigureConfig.h"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
 #include "vegetation_nav/ros/planner_diagnostics.hpp"
 #include "vegetation_nav/ros/planning_conversions.hpp"
+#include "vegetation_nav/ros/reconfigure.hpp"
 #include "vegetation_nav/ros/tf_wait_queue.hpp"
 
 namespace vegetation_nav {
@@ -62,6 +66,15 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
     worker_ = std::thread(&GlobalPlannerNodelet::work, this);
     cost_sub_ = nh.subscribe("cost", 1, &GlobalPlannerNodelet::costCallback, this);
     goal_sub_ = nh.subscribe("goal", 1, &GlobalPlannerNodelet::goalCallback, this);
+    std::string why;
+    auto apply = [this](const GlobalPlannerNodeletConfig& next, std::string*) {
+      std::lock_guard<std::mutex> lock(inbox_mutex_);  // the worker owns config_: hand it over
+      cost_in_ = std::make_unique<planning::CostModelConfig>(next.replanner.planner.cost);
+      wake_.notify_one();
+      return true;
+    };
+    if (!reconfigure_.start(getMTPrivateNodeHandle(), getName(), config_, apply, &why))
+      NODELET_ERROR("GlobalPlanner: no dynamic_reconfigure: %s", why.c_str());
     // Sim-time ticks: the worker checks whether a periodic replan (or a retry) is due.
     const double period = config_.replanner.replan_period_s > 0 ? config_.replanner.replan_period_s : 1.0;
     tick_timer_ = nh.createTimer(ros::Duration(std::max(0.05, period / 4)), [this](const ros::TimerEvent&) {
@@ -93,15 +106,19 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
     while (true) {
       nav_msgs::OccupancyGridConstPtr grid;
       geometry_msgs::PoseStampedConstPtr goal;
+      std::unique_ptr<planning::CostModelConfig> cost;
       {
         std::unique_lock<std::mutex> lock(inbox_mutex_);
-        wake_.wait(lock, [this] { return stop_ || grid_in_ || goal_in_ || tick_; });
+        wake_.wait(lock, [this] { return stop_ || grid_in_ || goal_in_ || tick_ || cost_in_; });
         if (stop_) return;
         grid.swap(grid_in_);
         goal.swap(goal_in_);
+        cost.swap(cost_in_);
         tick_ = false;
       }
-      if (grid) takeGrid(*grid);
+      if (cost) config_.replanner.planner.cost = *cost;
+      if (cost && !grid) grid = last_grid_;  // the same map under the new cost model
+      if (grid) takeGrid(grid);
       if (goal) pending_goal_ = goal;
       if (pending_goal_ && frame_.empty()) warn("no_map", "goal waiting for the first cost map");
       if (pending_goal_ && !frame_.empty()) takeGoal();
@@ -133,7 +150,8 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
   }
 
   /// Worker thread: the grid -> a prepared field (the slow part), checked against the path.
-  void takeGrid(const nav_msgs::OccupancyGrid& msg) {
+  void takeGrid(const nav_msgs::OccupancyGridConstPtr& grid) {
+    const nav_msgs::OccupancyGrid& msg = *grid;
     std::string why;
     auto field = costFieldFromMsg(msg, config_.replanner.planner.cost, config_.cost_full_value,
                                   config_.cost_lethal_value, &why);
@@ -149,6 +167,7 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
       replanner_->cancelGoal();
     }
     frame_ = frame;
+    last_grid_ = grid;
     board_.setFrame(frame);
     planning::Pose2 robot;
     const bool have_robot = latestPose2(*tf_buffer_, frame_, config_.robot_frame, ros::Time::now(), 0.0, &robot, nullptr);
@@ -206,10 +225,13 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
   std::condition_variable wake_;
   nav_msgs::OccupancyGridConstPtr grid_in_;
   geometry_msgs::PoseStampedConstPtr goal_in_;
+  std::unique_ptr<planning::CostModelConfig> cost_in_;  ///< a reconfigured cost model
   bool tick_ = false, stop_ = false;
   geometry_msgs::PoseStampedConstPtr pending_goal_;  ///< worker: waiting for a map or tf
   std::string frame_;                                ///< worker: the cost grid's frame
+  nav_msgs::OccupancyGridConstPtr last_grid_;        ///< worker: the grid of the current field
   PlannerStatusBoard board_;  ///< status and counters for /diagnostics
+  ReconfigureServer<GlobalPlannerReconfigureConfig, GlobalPlannerNodeletConfig> reconfigure_;
 };
 
 }  // namespace vegetation_nav

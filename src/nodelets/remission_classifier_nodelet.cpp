@@ -1,7 +1,9 @@
 // vegetation_nav/RemissionClassifier: sweep (PointCloud2) -> classified (the same cloud plus a
 // FLOAT32 `p_vegetation` field). The model (<~model>.model / .meta, written by
 // train_remission) is loaded once at init; a bad model is reported and the nodelet stays up
-// without publishing. The work is in the ROS-free RemissionClassifier.
+// without publishing. max_range is reconfigurable (cfg/RemissionClassifierReconfigure.cfg):
+// the model is reloaded and its table rebuilt off the sweep callback, then swapped in. The
+// work is in the ROS-free RemissionClassifier.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -15,9 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/RemissionClassifierReconfigureConfig.h"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
+#include "vegetation_nav/ros/reconfigure.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 
 namespace vegetation_nav {
@@ -29,7 +33,8 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     RemissionClassifierNodeletConfig config;
     std::string why;
-    if (!readParams(pnh, &config, &why)) {
+    const bool params_ok = readParams(pnh, &config, &why);
+    if (!params_ok) {
       // No silent defaults: a misconfigured classifier publishes nothing and says why.
       model_error_ = "invalid parameters: " + why;
       config = RemissionClassifierNodeletConfig();
@@ -42,6 +47,7 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
       model_error_ = "parameter ~model (path prefix of <prefix>.model/.meta) is not set";
     else if (model_error_.empty() && !classifier_->load(model_, &why))
       model_error_ = why;
+    loaded_ = model_error_.empty();
     if (!model_error_.empty()) {
       NODELET_ERROR("RemissionClassifier: no model, nothing will be published: %s",
                     model_error_.c_str());
@@ -75,6 +81,23 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
     auto connect = [this](const ros::SingleSubscriberPublisher&) { updateSubscription(); };
     pub_ = nh.advertise<sensor_msgs::PointCloud2>("classified", 2, connect, connect);
     updateSubscription();
+    if (!params_ok) return;  // nothing valid to tune
+    auto apply = [this](const RemissionClassifierNodeletConfig& next, std::string* w) {
+      return reconfigure(next, w);
+    };
+    // The multi-threaded queue: a table rebuild must not hold up this nodelet's sweeps.
+    if (!reconfigure_.start(getMTPrivateNodeHandle(), getName(), config, apply, &why))
+      NODELET_ERROR("RemissionClassifier: no dynamic_reconfigure: %s", why.c_str());
+  }
+
+  /// dynamic_reconfigure (service thread): the new classifier (model + table) is built
+  /// outside the lock, so sweeps keep being classified with the old one meanwhile.
+  bool reconfigure(const RemissionClassifierNodeletConfig& next, std::string* why) {
+    auto classifier = std::make_unique<RemissionClassifier>(next.classifier);
+    if (loaded_ && !classifier->load(model_, why)) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    classifier_.swap(classifier);
+    return true;
   }
 
   /// Lazy: listen to sweeps only while somebody listens to the output (and a model exists).
@@ -125,6 +148,8 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
     }
     last_rejected_ = rejected_;
     stat.add("model", model_);
+    stat.add("max_range", classifier_->config().max_range);
+    stat.add("reconfigure_refused", reconfigure_.refused());
     stat.add("sweeps_received", received_);
     stat.add("sweeps_rejected", rejected_);
     stat.add("sweeps_published", published_);
@@ -140,7 +165,8 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::unique_ptr<RemissionClassifier> classifier_;
   std::string model_, model_error_;
-  bool lazy_ = true;
+  bool lazy_ = true, loaded_ = false;
+  ReconfigureServer<RemissionClassifierReconfigureConfig, RemissionClassifierNodeletConfig> reconfigure_;
   ros::Subscriber sub_;
   ros::Publisher pub_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;

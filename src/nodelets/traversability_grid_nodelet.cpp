@@ -3,6 +3,7 @@
 // (method 2) as nav_msgs/OccupancyGrid (100 * (1 - index)), terrain_classes (the MLP's classes,
 // if ~model is set) and terrain_image (rgb8 in the paper's legend). The work is in the ROS-free
 // TraversabilityGrid / TerrainMlp (docs/traversability.md); tf goes through the ordered wait queue.
+// phi_m is reconfigurable (cfg/TraversabilityGridReconfigure.cfg); the cells are kept.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
@@ -18,11 +19,13 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "vegetation_nav/TraversabilityGridReconfigureConfig.h"
 #include "vegetation_nav/core/traversability/grid_layer.hpp"
 #include "vegetation_nav/ros/conversions.hpp"
 #include "vegetation_nav/ros/grid_conversions.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
+#include "vegetation_nav/ros/reconfigure.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 #include "vegetation_nav/ros/tf_wait_queue.hpp"
 
@@ -65,6 +68,13 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
       if (queue_->size() > 0) drain();
     });
     updateSubscription();
+    std::string why;
+    auto apply = [this](const TraversabilityGridNodeletConfig& next, std::string* w) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return grid_->setPhi(next.grid.phi_m, w);
+    };
+    if (!reconfigure_.start(getMTPrivateNodeHandle(), getName(), config_, apply, &why))
+      NODELET_ERROR("TraversabilityGrid: no dynamic_reconfigure: %s", why.c_str());
     const std::string classes = mlp_.trained() ? "classes by MLP " + config_.model : "no MLP";
     NODELET_INFO("TraversabilityGrid: %d x %d cells of %.3f m, phi %.3f m, robot frame '%s', %s",
                  config_.grid.size_cells, config_.grid.size_cells, config_.grid.resolution_m,
@@ -174,6 +184,8 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, subscribed_ ? "ok" : "idle (no subscribers)");
     last_problems_ = queue_->stats().dropped() + rejected_;
     const TraversabilityGridStats& s = grid_->stats();
+    stat.add("phi_m", grid_->config().phi_m);
+    stat.add("reconfigure_refused", reconfigure_.refused());
     stat.add("sweeps_processed", processed_);
     stat.add("sweeps_rejected", rejected_);
     stat.add("sweeps_dropped_tf", queue_->stats().dropped());
@@ -212,6 +224,7 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
   std::vector<uint8_t> rgb_;
   uint64_t class_counts_[kTerrainClasses + 1] = {};
   uint64_t processed_ = 0, rejected_ = 0, time_jumps_ = 0, last_problems_ = 0;
+  ReconfigureServer<TraversabilityGridReconfigureConfig, TraversabilityGridNodeletConfig> reconfigure_;
 };
 
 }  // namespace vegetation_nav

@@ -2,7 +2,8 @@
 // ROS-free VegetationMap (docs/map.md): grids vegetation / elevation / cost (OccupancyGrid,
 // latched, throttled), surfaces (PointCloud2 of the patches near the last sweep), markers
 // (cubes blue -> green). Services ~save, ~reset; ~map_file is loaded at start and autosaved
-// every ~autosave_period s and at shutdown. Saving runs on a worker thread.
+// every ~autosave_period s and at shutdown. Saving runs on a worker thread. The vegetation
+// clamps are reconfigurable (cfg/VegetationMapReconfigure.cfg); the map is kept.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
@@ -19,11 +20,13 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "vegetation_nav/VegetationMapReconfigureConfig.h"
 #include "vegetation_nav/core/map/map_saver.hpp"
 #include "vegetation_nav/ros/map_conversions.hpp"
 #include "vegetation_nav/ros/map_diagnostics.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
+#include "vegetation_nav/ros/reconfigure.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 #include "vegetation_nav/ros/tf_wait_queue.hpp"
 
@@ -84,6 +87,15 @@ class VegetationMapNodelet : public nodelet::Nodelet {
     if (config_.autosave_period_s > 0 && !config_.map_file.empty())
       autosave_timer_ = nh.createWallTimer(ros::WallDuration(config_.autosave_period_s),
                                            [this](const ros::WallTimerEvent&) { saver_->requestAutosave(); });
+    VegetationMapNodeletConfig tunable = config_;
+    tunable.map = map_->config();  // a resumed file's clamps, not the parameters'
+    std::string why;
+    auto apply = [this](const VegetationMapNodeletConfig& next, std::string* w) {
+      std::lock_guard<std::mutex> lock(map_mutex_);
+      return map_->setVegetationClamp(next.map.vegetation_clamp_min, next.map.vegetation_clamp_max, w);
+    };
+    if (!reconfigure_.start(getMTPrivateNodeHandle(), getName(), tunable, apply, &why))
+      NODELET_ERROR("VegetationMap: no dynamic_reconfigure: %s", why.c_str());
     NODELET_INFO("VegetationMap: frame '%s', %.2f m voxels, prior %.2f, ray casting %s, map file '%s'%s",
                  config_.map.frame_id.c_str(), config_.map.resolution_m, config_.map.prior,
                  config_.map.ray_casting ? "on" : "off", config_.map_file.c_str(),
@@ -239,6 +251,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   bool changed_ = true;
   std::atomic<uint64_t> clouds_rejected_{0};
+  ReconfigureServer<VegetationMapReconfigureConfig, VegetationMapNodeletConfig> reconfigure_;
 };
 
 void VegetationMapNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {

@@ -3,11 +3,13 @@
 //   print_config                       names of the nodelets
 //   print_config NAME [--yaml|--markdown]   config/NAME.yaml content (default) or a README table
 //   print_config --write-dir DIR       writes DIR/NAME.yaml for every nodelet
+//   print_config --reconfigure         README table of the dynamic_reconfigure values (cfg/)
 #include <cstdio>
 #include <string>
 
 #include "vegetation_nav/core/io/atomic_file.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
+#include "vegetation_nav/ros/nodelet_reconfigure.hpp"
 
 using namespace vegetation_nav;
 
@@ -38,6 +40,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::string a = argv[1];
+  if (a == "--reconfigure" && argc == 2) {
+    std::printf("| node | name | default | bounds | meaning |\n|---|---|---|---|---|\n");
+    for (const auto& f : reconfigurableFields())
+      std::printf("| `%s` | `%s` | `%s` | [%s, %s] | %s |\n", f.nodelet.c_str(), f.name.c_str(),
+                  f.value.c_str(), f.min.c_str(), f.max.c_str(), f.doc.c_str());
+    return 0;
+  }
   if (a == "--write-dir" && argc == 3) {
     for (const auto& c : configs) {
       std::string err;

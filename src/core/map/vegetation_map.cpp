@@ -210,6 +210,16 @@ void VegetationMap::applyConfigToTree() {
   occupied_log_odds_ = static_cast<float>(logit(config_.occupied_threshold));
 }
 
+bool VegetationMap::setVegetationClamp(double clamp_min, double clamp_max, std::string* why) {
+  VegetationMapConfig c = config_;
+  c.vegetation_clamp_min = clamp_min;
+  c.vegetation_clamp_max = clamp_max;
+  if (!c.validate(why)) return false;
+  config_ = c;
+  applyConfigToTree();
+  return true;
+}
+
 double VegetationMap::probability(float evidence) const {
   return 1.0 / (1.0 + std::exp(-(static_cast<double>(evidence) + prior_log_odds_)));
 }

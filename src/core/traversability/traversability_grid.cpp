@@ -200,6 +200,14 @@ void TraversabilityGrid::flush() {
   std::fill(cells_.begin(), cells_.end(), Cell());
 }
 
+bool TraversabilityGrid::setPhi(double phi_m, std::string* why) {
+  TraversabilityGridConfig c = config_;
+  c.phi_m = phi_m;
+  if (!c.validate(why)) return false;
+  config_ = c;
+  return true;
+}
+
 void TraversabilityGrid::reset() {
   std::fill(cells_.begin(), cells_.end(), Cell());
   have_window_ = false;

@@ -168,6 +168,10 @@ class VegetationMap {
 
   /// Forgets everything mapped (counters are kept).
   void reset();
+  /// Run-time change of the vegetation clamps (dynamic_reconfigure). The map is kept; a voxel
+  /// beyond a new clamp is clamped at its next update. False + *why (clamps unchanged) if the
+  /// config would not validate. The clamps go into the next saved file.
+  bool setVegetationClamp(double clamp_min, double clamp_max, std::string* why);
 
   const VegetationOcTree& tree() const { return *tree_; }
   VegetationOcTree& tree() { return *tree_; }

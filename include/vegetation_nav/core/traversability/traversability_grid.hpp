@@ -130,6 +130,9 @@ class TraversabilityGrid {
   void flush();
   /// Drops all cells and the window position (bag loop, time jump). Stats are kept.
   void reset();
+  /// Run-time change of phi (dynamic_reconfigure): the cells are kept, since phi only maps
+  /// their heights to indices. False + *why (phi unchanged) if the config would not validate.
+  bool setPhi(double phi_m, std::string* why);
 
   /// Called once per observed cell when it leaves the window's interior (and by flush()).
   void setEvictionCallback(CellCallback cb) { on_evict_ = std::move(cb); }
