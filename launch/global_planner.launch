@@ -5,6 +5,8 @@
        (`rosrun vegetation_nav print_config global_planner`); the args below left empty keep it. -->
   <arg name="manager" default="" doc="Name of a running nodelet manager to load into; empty = start a standalone nodelet"/>
   <arg name="bond" default="" doc="Extra nodelet load args, e.g. --no-bond (tests)"/>
+  <arg name="machine" default="" doc="roslaunch machine to run on (a machine tag declared by the including launch file); empty = this one"/>
+  <arg name="launch_prefix" default="" doc="Node launch-prefix (gdb -ex run --args, valgrind, a wait script)"/>
   <arg name="config" default="$(find vegetation_nav)/config/global_planner.yaml" doc="Parameter file loaded first (the defaults, or your own)"/>
   <arg name="cost" default="cost" doc="Input: nav_msgs/OccupancyGrid (-1 unknown, 0..cost_full_value vegetation cost, >= cost_lethal_value lethal; the VegetationMap's cost layer). Its frame is the planning frame"/>
   <arg name="goal" default="/move_base_simple/goal" doc="Input: geometry_msgs/PoseStamped goals (default: rviz's 2D Nav Goal); any frame tf can relate to the grid's"/>
@@ -20,7 +22,7 @@
   <arg name="cost_full_value" default="" doc="Grid value of vegetation cost 1: the map's vegetation_cost_max (config: 80)"/>
 
   <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
-  <node pkg="nodelet" type="nodelet" name="global_planner"
+  <node pkg="nodelet" type="nodelet" name="global_planner" machine="$(arg machine)" launch-prefix="$(arg launch_prefix)"
         args="$(arg _mode) vegetation_nav/GlobalPlanner $(arg manager) $(arg bond)" output="screen">
     <remap from="cost" to="$(arg cost)"/>
     <remap from="goal" to="$(arg goal)"/>

@@ -6,6 +6,8 @@
        below left empty keep it. -->
   <arg name="manager" default="" doc="Name of a running nodelet manager to load into; empty = start a standalone nodelet"/>
   <arg name="bond" default="" doc="Extra nodelet load args, e.g. --no-bond (tests)"/>
+  <arg name="machine" default="" doc="roslaunch machine to run on (a machine tag declared by the including launch file); empty = this one"/>
+  <arg name="launch_prefix" default="" doc="Node launch-prefix (gdb -ex run --args, valgrind, a wait script)"/>
   <arg name="config" default="$(find vegetation_nav)/config/path_follower.yaml" doc="Parameter file loaded first (the defaults, or your own)"/>
   <arg name="path" default="path" doc="Input: nav_msgs/Path (the GlobalPlanner's); an empty path stops the robot"/>
   <arg name="cost" default="cost" doc="Input: nav_msgs/OccupancyGrid; cells >= cost_lethal_value within stop_clearance_m of the path ahead stop the robot"/>
@@ -18,7 +20,7 @@
   <arg name="path_timeout_s" default="" doc="[s] stop when the path's stamp is older (config: 10; 0 = never)"/>
 
   <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
-  <node pkg="nodelet" type="nodelet" name="path_follower"
+  <node pkg="nodelet" type="nodelet" name="path_follower" machine="$(arg machine)" launch-prefix="$(arg launch_prefix)"
         args="$(arg _mode) vegetation_nav/PathFollower $(arg manager) $(arg bond)" output="screen">
     <remap from="path" to="$(arg path)"/>
     <remap from="cost" to="$(arg cost)"/>

@@ -6,10 +6,18 @@
 // loaded into the pipeline's manager, the seed-12 bag is played here (/clock, /tf,
 // /tf_static, /scan; /truth/material is kept by this node only) and the sweeps and the
 // classified clouds are checked against the bag and its truth.
+// With ~fixture_dir (pipeline_standalone.test: pipeline.launch standalone:=true) the fixture is
+// built there instead, the model at <fixture_dir>/model and then <fixture_dir>/ready, which the
+// stages' launch_prefix waits for (no manager to load into); the map must publish too. Both
+// modes check dynamic_reconfigure on the running classifier (and map): a good value is applied,
+// an out-of-bounds or invalid one refused with the old value kept.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 #include <limits.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/NodeletLoad.h>
+#include <ros/master.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -39,6 +47,8 @@ namespace {
 std::mutex g_mutex;
 std::vector<sensor_msgs::PointCloud2::ConstPtr> g_sweeps, g_classified;
 std::string g_bin, g_tmp;
+bool g_standalone = false;  // ~fixture_dir given: pipeline.launch standalone:=true
+size_t g_vegetation_grids = 0;
 
 int run(const std::string& cmd) {
   const std::string full = cmd + " > " + g_tmp + "/log.txt 2>&1";
@@ -69,9 +79,27 @@ void onSweep(const sensor_msgs::PointCloud2::ConstPtr& m) {
   std::lock_guard<std::mutex> l(g_mutex);
   g_sweeps.push_back(m);
 }
+void onVegetation(const nav_msgs::OccupancyGrid::ConstPtr&) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  ++g_vegetation_grids;
+}
 void onClassified(const sensor_msgs::PointCloud2::ConstPtr& m) {
   std::lock_guard<std::mutex> l(g_mutex);
   g_classified.push_back(m);
+}
+
+// Whether `node` subscribes to `topic`, by the master's system state.
+bool subscribes(const std::string& topic, const std::string& node) {
+  XmlRpc::XmlRpcValue args, result, payload;
+  args[0] = ros::this_node::getName();
+  if (!ros::master::execute("getSystemState", args, result, payload, true)) return false;
+  XmlRpc::XmlRpcValue& subs = payload[1];
+  for (int i = 0; i < subs.size(); ++i) {
+    if (std::string(subs[i][0]) != topic) continue;
+    for (int j = 0; j < subs[i][1].size(); ++j)
+      if (std::string(subs[i][1][j]) == node) return true;
+  }
+  return false;
 }
 
 struct TruthScan {
@@ -87,6 +115,11 @@ class PipelineBag : public ::testing::Test {
     ASSERT_GT(n, 0);
     g_bin = std::string(exe, size_t(n));
     g_bin = g_bin.substr(0, g_bin.rfind('/'));
+    if (ros::param::get("~fixture_dir", g_tmp)) {
+      g_standalone = true;
+      ASSERT_EQ(std::system(("mkdir -p " + g_tmp).c_str()), 0);
+      return;
+    }
     char tmpl[] = "/tmp/vegnav_pipeline_XXXXXX";
     ASSERT_NE(::mkdtemp(tmpl), nullptr);
     g_tmp = tmpl;
@@ -113,17 +146,26 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
             0);
 
   ros::NodeHandle nh;
+  if (g_standalone) {
+    // The stages wait for this file (launch_prefix) and load the model at start.
+    FILE* ready = std::fopen((g_tmp + "/ready").c_str(), "w");
+    ASSERT_NE(ready, nullptr);
+    std::fclose(ready);
+  }
+  ros::Subscriber s4 = nh.subscribe("/vegetation", 5, onVegetation);
   // --- load the classifier into the pipeline's manager (the model exists only now) ---
-  nh.setParam("/remission_classifier/model", g_tmp + "/model");
-  nh.setParam("/remission_classifier/lazy", true);
-  ros::ServiceClient load =
-      nh.serviceClient<nodelet::NodeletLoad>("/vegetation_nav_manager/load_nodelet");
-  ASSERT_TRUE(load.waitForExistence(ros::Duration(20.0)));
-  nodelet::NodeletLoad srv;
-  srv.request.name = "/remission_classifier";
-  srv.request.type = "vegetation_nav/RemissionClassifier";
-  ASSERT_TRUE(load.call(srv));
-  ASSERT_TRUE(srv.response.success);
+  if (!g_standalone) {
+    nh.setParam("/remission_classifier/model", g_tmp + "/model");
+    nh.setParam("/remission_classifier/lazy", true);
+    ros::ServiceClient load =
+        nh.serviceClient<nodelet::NodeletLoad>("/vegetation_nav_manager/load_nodelet");
+    ASSERT_TRUE(load.waitForExistence(ros::Duration(20.0)));
+    nodelet::NodeletLoad srv;
+    srv.request.name = "/remission_classifier";
+    srv.request.type = "vegetation_nav/RemissionClassifier";
+    ASSERT_TRUE(load.call(srv));
+    ASSERT_TRUE(srv.response.success);
+  }
 
   ros::Subscriber s1 = nh.subscribe("/sweep", 50, onSweep);
   ros::Subscriber s2 = nh.subscribe("/classified", 50, onClassified);
@@ -139,6 +181,11 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
          ros::WallTime::now() < give_up)
     ros::WallDuration(0.05).sleep();
   ASSERT_GT(scan.getNumSubscribers(), 0u) << "the SweepAssembler never subscribed to /scan";
+  // Standalone, the classifier process starts with the fixture: wait until it listens (the
+  // map subscribes to classified, so the lazy classifier subscribes to sweep).
+  while (g_standalone && !subscribes("/sweep", "/remission_classifier") && ros::WallTime::now() < give_up + ros::WallDuration(20.0))
+    ros::WallDuration(0.1).sleep();
+  if (g_standalone) ASSERT_TRUE(subscribes("/sweep", "/remission_classifier")) << "the classifier never subscribed to /sweep";
   ros::WallDuration(1.0).sleep();
 
   // --- play the test bag (rate 3), keeping the truth and the tilt here ---
@@ -314,6 +361,38 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   EXPECT_GE(scans_received, scans_in - 3);
   EXPECT_GT(scans_in, long(scan_stamps.size() * 9 / 10));
   EXPECT_LE(skipped_scans, size_t(scans_in - scans_received) + size_t(long(scan_stamps.size()) - scans_in));
+  if (g_standalone) EXPECT_GT(g_vegetation_grids, 0u) << "the VegetationMap published no grid";
+}
+
+// One dynamic_reconfigure request of a double; the value the node reports back.
+double reconfigure(const std::string& node, const std::string& name, double value) {
+  dynamic_reconfigure::Reconfigure srv;
+  dynamic_reconfigure::DoubleParameter p;
+  p.name = name;
+  p.value = value;
+  srv.request.config.doubles.push_back(p);
+  EXPECT_TRUE(ros::service::waitForService(node + "/set_parameters", ros::Duration(10.0)));
+  EXPECT_TRUE(ros::service::call(node + "/set_parameters", srv)) << node;
+  for (const auto& d : srv.response.config.doubles)
+    if (d.name == name) return d.value;
+  ADD_FAILURE() << node << " did not report " << name;
+  return std::nan("");
+}
+
+TEST_F(PipelineBag, DynamicReconfigureAppliesGoodAndRefusesBadValues) {
+  EXPECT_EQ(reconfigure("/remission_classifier", "max_range", 4.0), 4.0);
+  double param = 0;
+  EXPECT_TRUE(ros::param::get("/remission_classifier/max_range", param));
+  EXPECT_EQ(param, 4.0);
+  // Out of bounds [0.01, 999]: refused, not clamped to 999.
+  EXPECT_EQ(reconfigure("/remission_classifier", "max_range", 5000.0), 4.0);
+  EXPECT_TRUE(ros::param::get("/remission_classifier/max_range", param));
+  EXPECT_EQ(param, 4.0);
+  EXPECT_EQ(reconfigure("/remission_classifier", "max_range", 5.0), 5.0);
+  if (!g_standalone) return;  // no map in manager mode
+  // A lower clamp above the prior 0.5 is within its own bounds but an invalid map Config.
+  EXPECT_EQ(reconfigure("/vegetation_map", "vegetation_clamp_min", 0.7), 0.001);
+  EXPECT_EQ(reconfigure("/vegetation_map", "vegetation_clamp_min", 0.01), 0.01);
 }
 
 }  // namespace
