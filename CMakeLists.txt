@@ -106,9 +106,11 @@ set_target_properties(${VEGNAV_CORE_LIBS} PROPERTIES
 file(GLOB VEGNAV_ROS_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/src/ros/*.cpp ${PROJECT_SOURCE_DIR}/src/nodelets/*.cpp)
 add_library(vegetation_nav_nodelets SHARED ${VEGNAV_ROS_SOURCES})
-# The generated dynamic_reconfigure headers as system headers (-Werror is for our code).
-target_include_directories(vegetation_nav_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS}
-  ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+target_include_directories(vegetation_nav_nodelets SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+# The generated dynamic_reconfigure headers (system: -Werror is for our code), private so that
+# the tools' compile lines, and their ccache entries, stay as they were.
+set(VEGNAV_GENERATED_INCLUDE ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+target_include_directories(vegetation_nav_nodelets SYSTEM PRIVATE ${VEGNAV_GENERATED_INCLUDE})
 target_link_libraries(vegetation_nav_nodelets PUBLIC ${VEGNAV_CORE_LIBS} ${catkin_LIBRARIES})
 target_compile_options(vegetation_nav_nodelets PRIVATE ${VEGNAV_WARNINGS})
 add_dependencies(vegetation_nav_nodelets ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_gencfg)
@@ -168,6 +170,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(name ${src} NAME_WE)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/test)
     target_link_libraries(${name} vegetation_nav_nodelets ${VEGNAV_CORE_LIBS} gtest_main)
+    target_include_directories(${name} SYSTEM PRIVATE ${VEGNAV_GENERATED_INCLUDE})
     target_compile_options(${name} PRIVATE ${VEGNAV_WARNINGS})
   endforeach()
   # test/rostest/<name>.test: rostests; test/rostest/node_<name>.cpp: their C++ test nodes.

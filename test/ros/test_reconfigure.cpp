@@ -127,11 +127,11 @@ TEST(Reconfigure, OutOfBoundsIsRefusedNotClamped) {
 }
 
 TEST(Reconfigure, InvalidCombinationIsRefused) {
-  // vegetation_weight must stay above unknown_cost (0.5): the core's validate() says so.
+  // 1e6 is within the field's bounds [0, 1e6], but the cost model's validate() wants < 1e6.
   GlobalPlannerNodeletConfig p, pn;
   std::string err;
-  EXPECT_FALSE(applyReconfigure(request("vegetation_weight", 0.1), p, &pn, &err));
-  EXPECT_FALSE(err.empty());
+  EXPECT_FALSE(applyReconfigure(request("vegetation_weight", 1e6), p, &pn, &err));
+  EXPECT_NE(err.find("vegetation_weight"), std::string::npos) << err;
   EXPECT_EQ(pn.replanner.planner.cost.vegetation_weight, 10.0);
   EXPECT_TRUE(applyReconfigure(request("vegetation_weight", 25.0), p, &pn, &err)) << err;
   EXPECT_EQ(pn.replanner.planner.cost.vegetation_weight, 25.0);
