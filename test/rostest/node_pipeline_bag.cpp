@@ -185,7 +185,9 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   // map subscribes to classified, so the lazy classifier subscribes to sweep).
   while (g_standalone && !subscribes("/sweep", "/remission_classifier") && ros::WallTime::now() < give_up + ros::WallDuration(20.0))
     ros::WallDuration(0.1).sleep();
-  if (g_standalone) ASSERT_TRUE(subscribes("/sweep", "/remission_classifier")) << "the classifier never subscribed to /sweep";
+  if (g_standalone) {
+    ASSERT_TRUE(subscribes("/sweep", "/remission_classifier")) << "the classifier never subscribed to /sweep";
+  }
   ros::WallDuration(1.0).sleep();
 
   // --- play the test bag (rate 3), keeping the truth and the tilt here ---
@@ -361,7 +363,9 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   EXPECT_GE(scans_received, scans_in - 3);
   EXPECT_GT(scans_in, long(scan_stamps.size() * 9 / 10));
   EXPECT_LE(skipped_scans, size_t(scans_in - scans_received) + size_t(long(scan_stamps.size()) - scans_in));
-  if (g_standalone) EXPECT_GT(g_vegetation_grids, 0u) << "the VegetationMap published no grid";
+  if (g_standalone) {
+    EXPECT_GT(g_vegetation_grids, 0u) << "the VegetationMap published no grid";
+  }
 }
 
 // One dynamic_reconfigure request of a double; the value the node reports back.
