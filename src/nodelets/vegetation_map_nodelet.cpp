@@ -4,24 +4,21 @@
 // (cubes blue -> green). Services ~save, ~reset; ~map_file is loaded at start and autosaved
 // every ~autosave_period s and at shutdown. Saving runs on a worker thread.
 #include <diagnostic_updater/diagnostic_updater.h>
-#include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
-#include <visualization_msgs/MarkerArray.h>
 
 #include <atomic>
-#include <boost/make_shared.hpp>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
 #include "vegetation_nav/core/map/map_saver.hpp"
-#include "vegetation_nav/ros/map_conversions.hpp"
 #include "vegetation_nav/ros/map_diagnostics.hpp"
+#include "vegetation_nav/ros/map_publishers.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
@@ -71,10 +68,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
     qc.target_frame = config_.map.frame_id;
     qc.wait_s = config_.tf_wait_s;
     queue_ = std::make_unique<TfWaitQueue<CloudPtr>>(tf_.get(), qc);
-    for (const char* name : {"vegetation", "elevation", "cost"})
-      grid_pubs_.push_back(nh.advertise<nav_msgs::OccupancyGrid>(name, 1, true));
-    surfaces_pub_ = nh.advertise<sensor_msgs::PointCloud2>("surfaces", 1);
-    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+    pubs_ = std::make_unique<MapPublishers>(nh, config_);
     save_srv_ = pnh.advertiseService("save", &VegetationMapNodelet::onSave, this);
     reset_srv_ = pnh.advertiseService("reset", &VegetationMapNodelet::onReset, this);
     sub_ = nh.subscribe("classified", 5, &VegetationMapNodelet::callback, this);
@@ -120,7 +114,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
     std::string why;
     Eigen::Isometry3d map_T_sweep;
     if (!fromMsg(msg, &sweep_, &why) || !readFloatField(msg, "p_vegetation", &p_, &why) ||
-        !lookup(frame, stamp, &map_T_sweep, &why)) {
+        !lookupIsometry(*tf_, config_.map.frame_id, frame, stamp, &map_T_sweep, &why)) {
       ++clouds_rejected_;
       NODELET_WARN_THROTTLE(5.0, "VegetationMap: classified cloud rejected (%lu so far): %s",
                             static_cast<unsigned long>(clouds_rejected_.load()), why.c_str());
@@ -140,59 +134,24 @@ class VegetationMapNodelet : public nodelet::Nodelet {
     saver_->markChanged();
   }
 
-  bool lookup(const std::string& frame, const ros::Time& stamp, Eigen::Isometry3d* out, std::string* why) {
-    try {
-      const geometry_msgs::Transform t = tf_->lookupTransform(config_.map.frame_id, frame, stamp).transform;
-      *out = Eigen::Translation3d(t.translation.x, t.translation.y, t.translation.z) *
-             Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z);
-      return true;
-    } catch (const std::exception& e) {
-      *why = e.what();
-      return false;
-    }
-  }
-
   /// Snapshots under the lock (so a grid is never half updated), builds messages outside.
   void publish() {
     MapLayers layers;
     std::vector<SurfacePatch> patches;
     const ros::WallTime now = ros::WallTime::now();
-    const bool markers = markers_pub_.getNumSubscribers() > 0 &&
-                         (now - last_markers_).toSec() >= config_.markers_period_s;
+    const bool markers = pubs_->wantsMarkers(now);
     {
       std::lock_guard<std::mutex> lock(map_mutex_);
       if (!changed_) return;
       changed_ = false;
       layers = map_->layers();
-      if (surfaces_pub_.getNumSubscribers() > 0) {
+      if (pubs_->wantsSurfaces()) {
         const double r = config_.surfaces_radius_m;
         map_->extractSurfaces(last_position_.x() - r, last_position_.y() - r, last_position_.x() + r,
                               last_position_.y() + r, &patches);
       }
     }
-    const ros::Time stamp = ros::Time::now();
-    const std::string& frame = config_.map.frame_id;
-    auto veg = boost::make_shared<nav_msgs::OccupancyGrid>();
-    auto elev = boost::make_shared<nav_msgs::OccupancyGrid>();
-    auto cost = boost::make_shared<nav_msgs::OccupancyGrid>();
-    toOccupancyGrid(layers.vegetation, frame, stamp, veg.get());
-    elevationToOccupancyGrid(layers.elevation, config_.elevation_min_m, config_.elevation_max_m,
-                             frame, stamp, elev.get());
-    toOccupancyGrid(layers.cost, frame, stamp, cost.get());
-    grid_pubs_[0].publish(nav_msgs::OccupancyGridConstPtr(std::move(veg)));
-    grid_pubs_[1].publish(nav_msgs::OccupancyGridConstPtr(std::move(elev)));
-    grid_pubs_[2].publish(nav_msgs::OccupancyGridConstPtr(std::move(cost)));
-    if (surfaces_pub_.getNumSubscribers() > 0) {
-      auto cloud = boost::make_shared<sensor_msgs::PointCloud2>();
-      surfacesToMsg(patches, frame, stamp, cloud.get());
-      surfaces_pub_.publish(sensor_msgs::PointCloud2ConstPtr(std::move(cloud)));
-    }
-    if (markers) {
-      auto m = boost::make_shared<visualization_msgs::MarkerArray>();
-      surfaceMarkers(layers, frame, stamp, config_.max_markers, m.get());
-      markers_pub_.publish(visualization_msgs::MarkerArrayConstPtr(std::move(m)));
-      last_markers_ = now;
-    }
+    pubs_->publish(layers, patches, markers, ros::Time::now(), now);
   }
 
   bool onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
@@ -227,13 +186,11 @@ class VegetationMapNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<TfWaitQueue<CloudPtr>> queue_;
   ros::Subscriber sub_;
-  std::vector<ros::Publisher> grid_pubs_;
-  ros::Publisher surfaces_pub_, markers_pub_;
+  std::unique_ptr<MapPublishers> pubs_;
   ros::ServiceServer save_srv_, reset_srv_;
   ros::WallTimer drain_timer_, publish_timer_, autosave_timer_;
   ros::Timer diag_timer_;
   std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::WallTime last_markers_;
   Sweep sweep_;
   std::vector<float> p_;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
