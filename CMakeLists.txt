@@ -196,6 +196,11 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/label_bag_fixed_campus.sh
             ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
             ${CMAKE_CURRENT_BINARY_DIR}/label_bag_fixed_campus)
+  # process_bag's whole pipeline on a tiny campus bag: map, grids, path and map metrics.
+  add_test(NAME process_bag_map
+    COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/process_bag_map.sh
+            ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
+            ${CMAKE_CURRENT_BINARY_DIR}/process_bag_map)
   file(GLOB VEGNAV_LAUNCH_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/launch/*.launch)
   foreach(l ${VEGNAV_LAUNCH_FILES})
     roslaunch_add_file_check(${l} USE_TEST_DEPENDENCIES)
