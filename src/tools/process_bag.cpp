@@ -731,19 +731,26 @@ int main(int argc, char** argv) {
               pts.emplace_back(q.x, q.y);
             }
             wrote("path_csv", d + "path.csv", writeFileAtomic(d + "path.csv", csv, &err));
-            if (world) {  // metres of the path on true vegetation (0.05 m steps)
-              double on_grass = 0.0;
-              for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-                const double dx = pts[i + 1].first - pts[i].first, dy = pts[i + 1].second - pts[i].second;
-                const double len = std::hypot(dx, dy);
-                const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
-                for (int k = 0; k < n; ++k) {
-                  const double f = (k + 0.5) / n;
-                  if (isVegetation(world->materialAt(pts[i].first + f * dx, pts[i].second + f * dy)))
-                    on_grass += len / n;
+            if (world) {  // metres on true vegetation (0.05 m steps): the path vs the straight line
+              auto onGrass = [&](const std::vector<std::pair<double, double>>& line) {
+                double m = 0.0;
+                for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+                  const double dx = line[i + 1].first - line[i].first;
+                  const double dy = line[i + 1].second - line[i].second;
+                  const double len = std::hypot(dx, dy);
+                  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+                  for (int k = 0; k < n; ++k) {
+                    const double f = (k + 0.5) / n;
+                    if (isVegetation(world->materialAt(line[i].first + f * dx, line[i].second + f * dy)))
+                      m += len / n;
+                  }
                 }
-              }
-              fig.line("path_truth_vegetation_m: %.2f", on_grass);
+                return m;
+              };
+              fig.line("path_truth_vegetation_m: %.2f", onGrass(pts));
+              fig.line("straight_line_length_m: %.2f", std::hypot(goal.x - start.x, goal.y - start.y));
+              fig.line("straight_line_truth_vegetation_m: %.2f",
+                       onGrass({{start.x, start.y}, {goal.x, goal.y}}));
             }
             const uint8_t red[3] = {230, 20, 20}, black[3] = {0, 0, 0};
             Image over = picture;
@@ -764,7 +771,8 @@ int main(int argc, char** argv) {
     std::stringstream ss(fig.all);
     for (std::string l; std::getline(ss, l);)
       if (l.rfind("map_", 0) == 0 || l.rfind("point_", 0) == 0 || l.rfind("path_", 0) == 0 ||
-          l.rfind("plan_", 0) == 0 || l.rfind("realtime_factor", 0) == 0 || l.rfind("peak_rss", 0) == 0)
+          l.rfind("plan_", 0) == 0 || l.rfind("straight_line_", 0) == 0 ||
+          l.rfind("realtime_factor", 0) == 0 || l.rfind("peak_rss", 0) == 0)
         metrics += l + "\n";
     if (!writeFileAtomic(d + "figures.txt", fig.all, &err) ||
         (world && !writeFileAtomic(d + "metrics.txt", metrics, &err))) {
