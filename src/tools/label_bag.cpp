@@ -140,8 +140,16 @@ int main(int argc, char** argv) {
                  seed + 1, seed + 2);
     SvmTrainConfig svm;
     svm.log2_step = 2;
-    model = trainSimulatedVibrationClassifier({std::uint64_t(seed) + 1, std::uint64_t(seed) + 2},
-                                              "", svm, nullptr, &err);
+    // The grid search takes minutes: show it (the callback runs under the trainer's lock).
+    vegetation_nav::tools::ProgressBar grid_bar("label_bag: vibration SVM grid");
+    model = trainSimulatedVibrationClassifier(
+        {std::uint64_t(seed) + 1, std::uint64_t(seed) + 2}, "", svm,
+        [&grid_bar](const SvmGridPoint&, std::size_t done, std::size_t total) {
+          grid_bar.update(double(done), double(total),
+                          std::to_string(done) + "/" + std::to_string(total) + " grid points");
+        },
+        &err);
+    grid_bar.done();
     if (!model) {
       std::cerr << "label_bag: " << err << "\n";
       return 1;
