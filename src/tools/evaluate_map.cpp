@@ -39,6 +39,7 @@
 
 #include "tool_args.hpp"
 #include "vegetation_nav/core/datasets/remission_dataset.hpp"
+#include "vegetation_nav/core/datasets/remission_model.hpp"
 #include "vegetation_nav/core/datasets/selfsup_dataset.hpp"
 #include "vegetation_nav/core/evaluation/border_distance.hpp"
 #include "vegetation_nav/core/evaluation/confusion.hpp"
@@ -196,16 +197,11 @@ class ChosenAreas {
   std::vector<uint8_t> label_;
 };
 
-struct TrainSet {
-  std::vector<std::vector<double>> X;
-  std::vector<int> y;
-};
-
 /// The campus platform's drives on other seeds, labelled by chosen areas (or per-beam truth).
 bool collectCampusTraining(const std::vector<uint64_t>& seeds, double duration,
                            const std::string& labels, double margin, double max_range,
                            std::size_t stride, const SweepAssemblerConfig& assembler, bool quiet,
-                           TrainSet* out, SimSweepInfo* info, std::string* err) {
+                           RemissionTrainingSet* out, SimSweepInfo* info, std::string* err) {
   for (uint64_t s : seeds) {
     std::unique_ptr<sim::World> world;
     std::unique_ptr<ChosenAreas> areas;
@@ -415,7 +411,7 @@ int main(int argc, char** argv) {
     }
     model_desc = "file " + model_in;
   } else {
-    TrainSet set;
+    RemissionTrainingSet set;
     if (model_from == "campus") {
       std::fprintf(stderr,
                    "evaluate_map: campus model: Powerbot drives on campus seeds %s (%.0f s each), "
@@ -433,58 +429,29 @@ int main(int argc, char** argv) {
                    "evaluate_map: Pioneer 2AT self-supervised model: vibration classifier on "
                    "vibration seeds %s, labels on training-scenario seeds %s\n",
                    joinSeeds(vibration_seeds).c_str(), joinSeeds(train_seeds).c_str());
-      SvmTrainConfig vc;
-      vc.log2_step = 2;
-      vc.threads = threads;
-      std::shared_ptr<const VibrationClassifier> vib(
-          trainSimulatedVibrationClassifier(vibration_seeds, "", vc, nullptr, &err));
-      if (!vib) {
-        std::fprintf(stderr, "evaluate_map: vibration classifier: %s\n", err.c_str());
+      SelfSupervisedRemissionConfig ssc;
+      ssc.vibration_seeds = vibration_seeds;
+      ssc.training_seeds = train_seeds;
+      ssc.assembler = assembler;
+      ssc.max_range = max_range;
+      ssc.threads = threads;
+      if (!selfSupervisedRemissionSet(ssc, &set, &err,
+                                      [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); })) {
+        std::fprintf(stderr, "evaluate_map: %s\n", err.c_str());
         return 1;
       }
-      SelfSupervisedSet ss;
-      for (uint64_t s : train_seeds) {
-        SelfSupervisedSetConfig c;
-        c.sim.scenario = "training";
-        c.sim.seed = s;
-        c.sim.assembler = assembler;
-        c.labeller.max_range = max_range;
-        if (!simulateSelfSupervisedSet(c, vib, &ss, nullptr, &err)) {
-          std::fprintf(stderr, "evaluate_map: self-supervised labels, seed %llu: %s\n",
-                       static_cast<unsigned long long>(s), err.c_str());
-          return 1;
-        }
-        std::fprintf(stderr, "training scenario seed %llu: %zu self-supervised samples so far\n",
-                     static_cast<unsigned long long>(s), ss.samples.size());
-      }
-      train_label_agreement = ss.labelAgreement();
-      for (const LabelledSample& ls : ss.samples) {
-        const TrainingSample& t = ls.sample;
-        if (!(t.range <= max_range) || !std::isfinite(t.incidence) || !std::isfinite(t.remission))
-          continue;
-        set.X.push_back({t.range, t.incidence, t.remission});
-        set.y.push_back(t.label);
-      }
+      train_label_agreement = set.label_agreement;
       model_desc = "pioneer2at_self_supervised";
     }
-    train_veg = static_cast<std::size_t>(std::count(set.y.begin(), set.y.end(), 1));
-    train_street = set.y.size() - train_veg;
-    if (train_veg == 0 || train_street == 0) {
-      std::fprintf(stderr, "evaluate_map: the training set lacks a class (%zu veg, %zu street)\n",
-                   train_veg, train_street);
-      return 1;
-    }
-    SvmTrainConfig tc;
-    tc.threads = threads;
-    tc.max_search_samples = 3000;
-    tc.max_train_samples = 20000;
-    tc.seed = seed * 7919 + 17;
-    if (!full_grid) tc.log2_step = 2;
+    RemissionModelTrainConfig tc;
+    tc.svm.threads = threads;
+    tc.svm.seed = seed * 7919 + 17;
+    if (full_grid) tc.svm.log2_step = 1;
     if (have_grid) {
-      tc.log2_l_min = grid[0];
-      tc.log2_l_max = grid[1];
-      tc.log2_c_min = grid[2];
-      tc.log2_c_max = grid[3];
+      tc.svm.log2_l_min = grid[0];
+      tc.svm.log2_l_max = grid[1];
+      tc.svm.log2_c_min = grid[2];
+      tc.svm.log2_c_max = grid[3];
     }
     auto progress = [&](const SvmGridPoint& g, std::size_t done, std::size_t total) {
       if (!quiet && (done % 10 == 0 || done == total))
@@ -492,13 +459,15 @@ int main(int argc, char** argv) {
                      total, g.log2_l, g.log2_c, g.cv_accuracy);
     };
     std::fprintf(stderr, "evaluate_map: training the remission SVM on %zu samples\n", set.y.size());
-    svm.reset(SvmClassifier::train(set.X, set.y, tc, progress, &err).release());
-    if (!svm) {
-      std::fprintf(stderr, "evaluate_map: SVM training failed: %s\n", err.c_str());
+    RemissionModel model;
+    if (!trainRemissionModel(set, tc, &model, &err, progress)) {
+      std::fprintf(stderr, "evaluate_map: %s\n", err.c_str());
       return 1;
     }
-    RemissionCoverageConfig cc;
-    coverage = RemissionCoverage::forModel(*svm, set.X, cc);
+    train_veg = model.vegetation_samples;
+    train_street = model.street_samples;
+    svm = model.svm;
+    coverage = model.coverage;
     if (!clf.setModel(svm, &err, &coverage)) {
       std::fprintf(stderr, "evaluate_map: %s\n", err.c_str());
       return 1;
