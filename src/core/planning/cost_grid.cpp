@@ -51,6 +51,26 @@ bool CostGrid::validate(std::string* why) const {
   return true;
 }
 
+CostGrid CostGrid::extendedTo(double min_x, double min_y, double max_x, double max_y,
+                             float fill) const {
+  if (!(std::isfinite(min_x) && std::isfinite(min_y) && std::isfinite(max_x) &&
+        std::isfinite(max_y)) ||
+      !(resolution > 0) || min_x > max_x || min_y > max_y)
+    return *this;
+  // cells below/left of the origin to add, and the new sizes (whole cells on the lattice)
+  const int add_x0 = std::max(0, static_cast<int>(std::ceil((origin_x - min_x) / resolution - 1e-9)));
+  const int add_y0 = std::max(0, static_cast<int>(std::ceil((origin_y - min_y) / resolution - 1e-9)));
+  const int add_x1 = std::max(0, static_cast<int>(std::ceil((max_x - maxX()) / resolution - 1e-9)));
+  const int add_y1 = std::max(0, static_cast<int>(std::ceil((max_y - maxY()) / resolution - 1e-9)));
+  if (add_x0 + add_y0 + add_x1 + add_y1 == 0) return *this;
+  CostGrid out(origin_x - add_x0 * resolution, origin_y - add_y0 * resolution, resolution,
+               width + add_x0 + add_x1, height + add_y0 + add_y1, fill);
+  for (int iy = 0; iy < height; ++iy)
+    std::copy(cost.begin() + index(0, iy), cost.begin() + index(0, iy) + width,
+              out.cost.begin() + out.index(add_x0, iy + add_y0));
+  return out;
+}
+
 bool CostGrid::fromOccupancy(double ox, double oy, double res, int w, int h,
                              const std::vector<int8_t>& data, CostGrid* out, std::string* why,
                              int full_cost_value, int lethal_value) {

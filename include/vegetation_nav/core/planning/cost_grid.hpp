@@ -48,6 +48,13 @@ struct CostGrid {
   double maxX() const { return origin_x + width * resolution; }
   double maxY() const { return origin_y + height * resolution; }
 
+  /// A copy grown by `fill` cells (kUnknown: optimistic exploration beyond a map that does not
+  /// reach the goal yet) so that it covers [min_x, max_x] x [min_y, max_y] [m]. New cells lie
+  /// on the same lattice, so every cell keeps its position and value; the grid is never
+  /// shrunk. Non-finite bounds leave it as it is.
+  CostGrid extendedTo(double min_x, double min_y, double max_x, double max_y,
+                      float fill = kUnknown) const;
+
   /// Geometry sane (finite origin, resolution > 0, sizes > 0 and below 2^15 per side so that
   /// cell indices fit in int32) and every value in [0, 1] or a sentinel.
   bool validate(std::string* why) const;
