@@ -32,3 +32,4 @@ robot_frame: "base_link"  # robot frame; its pose in the cost grid's frame is th
 tf_max_age_s: 1  # [s] an older robot pose is not planned from (0 = any age) [0, 3600]
 cost_full_value: 80  # cost grid value of vegetation cost 1 (the map's vegetation_cost_max) [1, 127]
 cost_lethal_value: 100  # cost grid values from here up are lethal [1, 127]
+window_margin_m: 0  # [m] unknown cells around the map, the robot and the goal: goals beyond the map are planned for (0 = goals off the map are refused) [0, 1000]

@@ -18,6 +18,7 @@
   <arg name="robot_radius_m" default="" doc="[m] obstacle inflation (config: 0.4)"/>
   <arg name="replan_period_s" default="" doc="[s] periodic replanning (config: 2; 0 = only on goals and map changes)"/>
   <arg name="cost_full_value" default="" doc="Grid value of vegetation cost 1: the map's vegetation_cost_max (config: 80)"/>
+  <arg name="window_margin_m" default="" doc="[m] unknown cells around map, robot and goal, so goals beyond the map are planned for (config: 0 = refused as goal_off_map)"/>
 
   <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
   <node pkg="nodelet" type="nodelet" name="global_planner"
@@ -35,5 +36,6 @@
     <param if="$(eval robot_radius_m != '')" name="robot_radius_m" value="$(arg robot_radius_m)" type="double"/>
     <param if="$(eval replan_period_s != '')" name="replan_period_s" value="$(arg replan_period_s)" type="double"/>
     <param if="$(eval cost_full_value != '')" name="cost_full_value" value="$(arg cost_full_value)" type="int"/>
+    <param if="$(eval window_margin_m != '')" name="window_margin_m" value="$(arg window_margin_m)" type="double"/>
   </node>
 </launch>

@@ -12,6 +12,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
 #include <boost/make_shared.hpp>
 #include <cmath>
 #include <condition_variable>
@@ -101,7 +102,7 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
         goal.swap(goal_in_);
         tick_ = false;
       }
-      if (grid) takeGrid(*grid);
+      if (grid) takeGrid(grid);
       if (goal) pending_goal_ = goal;
       if (pending_goal_ && frame_.empty()) warn("no_map", "goal waiting for the first cost map");
       if (pending_goal_ && !frame_.empty()) takeGoal();
@@ -133,25 +134,45 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
   }
 
   /// Worker thread: the grid -> a prepared field (the slow part), checked against the path.
-  void takeGrid(const nav_msgs::OccupancyGrid& msg) {
+  /// With window_margin_m the grid is first extended by unknown cells to hold robot and goal.
+  void takeGrid(const nav_msgs::OccupancyGridConstPtr& msg) {
     std::string why;
-    auto field = costFieldFromMsg(msg, config_.replanner.planner.cost, config_.cost_full_value,
-                                  config_.cost_lethal_value, &why);
-    const std::string frame = tfFrameId(msg.header.frame_id);
+    const std::string frame = tfFrameId(msg->header.frame_id);
+    planning::CostGrid grid;
+    std::shared_ptr<const planning::CostField> field;
+    planning::Pose2 robot;
+    const bool have_robot = !frame.empty() &&
+        latestPose2(*tf_buffer_, frame, config_.robot_frame, ros::Time::now(), 0.0, &robot, nullptr);
+    if (!frame.empty() && fromMsg(*msg, &grid, &why, config_.cost_full_value, config_.cost_lethal_value)) {
+      const double m = config_.window_margin_m;
+      if (m > 0) {
+        double x0 = grid.origin_x, y0 = grid.origin_y, x1 = grid.maxX(), y1 = grid.maxY();
+        auto hold = [&](double x, double y) {
+          x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+        };
+        if (have_robot) hold(robot.x, robot.y);
+        if (replanner_->hasGoal() && frame == frame_) hold(replanner_->goal().x, replanner_->goal().y);
+        grid = grid.extendedTo(x0 - m, y0 - m, x1 + m, y1 + m);
+      }
+      try {
+        field = std::make_shared<const planning::CostField>(grid, config_.replanner.planner.cost);
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+    }
     if (!field || frame.empty()) {
       ++board_.grids_rejected;
       NODELET_ERROR_THROTTLE(5.0, "GlobalPlanner: cost grid rejected (%lu so far): %s", static_cast<unsigned long>(board_.grids_rejected.load()),
                              frame.empty() ? "no frame_id" : why.c_str());
       return;
     }
+    last_grid_ = msg;
     if (frame != frame_ && !frame_.empty() && replanner_->hasGoal()) {
       NODELET_WARN("GlobalPlanner: cost grid frame changed from '%s' to '%s': goal dropped", frame_.c_str(), frame.c_str());
       replanner_->cancelGoal();
     }
     frame_ = frame;
     board_.setFrame(frame);
-    planning::Pose2 robot;
-    const bool have_robot = latestPose2(*tf_buffer_, frame_, config_.robot_frame, ros::Time::now(), 0.0, &robot, nullptr);
     const planning::ReplanReason r = replanner_->setField(field, have_robot ? &robot : nullptr);
     if (r != planning::ReplanReason::None) NODELET_INFO("GlobalPlanner: map update, replanning (%s)", reasonName(r));
   }
@@ -168,6 +189,11 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
     }
     pending_goal_.reset();
     replanner_->setGoal(goal);
+    // a goal beyond the current window: the last grid again, extended to hold it
+    int ix, iy;
+    const auto field = replanner_->field();
+    if (config_.window_margin_m > 0 && last_grid_ && field && !field->cellOf(goal.x, goal.y, &ix, &iy))
+      takeGrid(last_grid_);
     NODELET_INFO("GlobalPlanner: new goal (%.2f, %.2f) in '%s'", goal.x, goal.y, frame_.c_str());
   }
 
@@ -208,6 +234,7 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
   geometry_msgs::PoseStampedConstPtr goal_in_;
   bool tick_ = false, stop_ = false;
   geometry_msgs::PoseStampedConstPtr pending_goal_;  ///< worker: waiting for a map or tf
+  nav_msgs::OccupancyGridConstPtr last_grid_;        ///< worker: the grid of the current field
   std::string frame_;                                ///< worker: the cost grid's frame
   PlannerStatusBoard board_;  ///< status and counters for /diagnostics
 };

@@ -68,6 +68,9 @@ struct GlobalPlannerNodeletConfig {
   /// OccupancyGrid value of vegetation cost 1: the map's vegetation_cost_max (core/map).
   int cost_full_value = 80;
   int cost_lethal_value = 100;
+  /// [m] the cost grid is extended by unknown cells to hold the robot and the goal with this
+  /// margin: a goal beyond the map (the robot had no map) is planned for over unknown ground.
+  double window_margin_m = 0.0;
   void visit(ConfigVisitor& v) {
     replanner.visit(v);
     v.field("robot_frame", &robot_frame, {}, "robot frame; its pose in the cost grid's frame is the start");
@@ -76,6 +79,9 @@ struct GlobalPlannerNodeletConfig {
     v.field("cost_full_value", &cost_full_value, 1, 127,
             "cost grid value of vegetation cost 1 (the map's vegetation_cost_max)");
     v.field("cost_lethal_value", &cost_lethal_value, 1, 127, "cost grid values from here up are lethal");
+    v.field("window_margin_m", &window_margin_m, 0.0, 1000.0,
+            "[m] unknown cells around the map, the robot and the goal: goals beyond the map are "
+            "planned for (0 = goals off the map are refused)");
   }
   bool validate(std::string* why) const {
     if (!replanner.validate(why)) return false;
