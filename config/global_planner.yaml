@@ -18,6 +18,7 @@ simplifier:
   max_failures: 100  # stop after this many consecutive attempts without gain [0, 1000000]
   seed: 1  # seed of the (deterministic) shortcut attempts [0, 18446744073709551615]
 grid_fallback: true  # grid A* when OMPL has no exact path in time
+start_escape_m: 1  # [m] a start within robot_radius_m of an obstacle is planned from the nearest free cell this close (0 = refused as start_invalid) [0, 100]
 grid:
   connectivity: 8  # 8 or 16 (adds the knight moves) [8, 16]
   heuristic_weight: 1  # A* heuristic weight (1 = optimal; w > 1 faster, at most w times worse) [1, 10]

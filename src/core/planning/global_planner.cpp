@@ -52,6 +52,9 @@ void GlobalPlannerConfig::visit(ConfigVisitor& v) {
   v.field("simplify", &simplify, "cost-aware shortcutting of the OMPL path");
   v.nested("simplifier", &simplifier);
   v.field("grid_fallback", &grid_fallback, "grid A* when OMPL has no exact path in time");
+  v.field("start_escape_m", &start_escape_m, 0.0, 100.0,
+          "[m] a start within robot_radius_m of an obstacle is planned from the nearest free cell "
+          "this close (0 = refused as start_invalid)");
   v.nested("grid", &grid);
   std::size_t s = seed;
   v.field("seed", &s, 0, 4294967295u, "OMPL seed (0 = from the clock)");
@@ -181,6 +184,30 @@ PlanResult GlobalPlanner::plan(const Pose2& start, const Pose2& goal) {
   const CostField& f = *field_;
   int sx, sy, gx, gy;
   if (!f.cellOf(start.x, start.y, &sx, &sy)) return finish(PlanStatus::StartInvalid, "start is off the map");
+  // A start in an obstacle's margin: plan from the nearest free cell (the way out first).
+  Pose2 from = start;
+  bool escaped = false;
+  if (f.blocked(sx, sy) && !f.lethal(sx, sy) && config_.start_escape_m > 0) {
+    const int k = static_cast<int>(std::ceil(config_.start_escape_m / f.resolution()));
+    double best = std::numeric_limits<double>::infinity();
+    for (int dy = -k; dy <= k; ++dy)
+      for (int dx = -k; dx <= k; ++dx) {
+        const int ix = sx + dx, iy = sy + dy;
+        if (!f.insideCell(ix, iy) || f.blocked(ix, iy)) continue;
+        const Eigen::Vector2d c = f.cellCenter(ix, iy);
+        const double d = std::hypot(c.x() - start.x, c.y() - start.y);
+        if (d <= config_.start_escape_m && d < best) {
+          best = d;
+          from.x = c.x(), from.y = c.y();
+          escaped = true;
+        }
+      }
+    if (escaped) {
+      f.cellOf(from.x, from.y, &sx, &sy);
+      r.message = "start within robot_radius_m of an obstacle: planned from the free cell " +
+                  std::to_string(best).substr(0, 4) + " m away";
+    }
+  }
   if (f.blocked(sx, sy))
     return finish(PlanStatus::StartInvalid,
                   f.lethal(sx, sy) ? "start is inside an obstacle"
@@ -194,7 +221,7 @@ PlanResult GlobalPlanner::plan(const Pose2& start, const Pose2& goal) {
     return finish(PlanStatus::UnreachableGoal,
                   "goal is not connected to the start (enclosed by obstacles)");
 
-  OmplProblem problem(f, config_, start, goal);
+  OmplProblem problem(f, config_, from, goal);
   OmplOutcome out = problem.solve();
   r.ompl_time_s = out.solve_time_s;
   r.first_solution_s = out.first_solution_s;
@@ -208,7 +235,7 @@ PlanResult GlobalPlanner::plan(const Pose2& start, const Pose2& goal) {
   } else if (config_.grid_fallback) {
     r.message = out.approximate ? "OMPL found only an approximate path" : "OMPL found no path";
     r.message += " in " + std::to_string(out.solve_time_s) + " s; grid fallback";
-    const GridPlanResult g = GridPlanner(config_.grid).plan(f, Eigen::Vector2d(start.x, start.y),
+    const GridPlanResult g = GridPlanner(config_.grid).plan(f, Eigen::Vector2d(from.x, from.y),
                                                             Eigen::Vector2d(goal.x, goal.y));
     if (!g.found) return finish(PlanStatus::UnreachableGoal, g.message);
     path = g.path;
@@ -231,6 +258,15 @@ PlanResult GlobalPlanner::plan(const Pose2& start, const Pose2& goal) {
     r.path = std::move(out.poses);  // headings from the Dubins curves
   else
     r.path = toPoses(path, goal.yaw);
+  if (escaped) {
+    // the way out is not a valid motion (it starts in the margin): its length, at street cost
+    const double out_m = std::hypot(from.x - start.x, from.y - start.y);
+    r.cost.cost += out_m;
+    r.cost.length_m += out_m;
+    Pose2 s0 = start;
+    s0.yaw = std::atan2(from.y - start.y, from.x - start.x);
+    r.path.insert(r.path.begin(), s0);
+  }
   return finish(PlanStatus::Solved, "");
 }
 

@@ -49,6 +49,11 @@ struct GlobalPlannerConfig {
   SimplifyConfig simplifier;
   /// Grid A* when OMPL has no exact path within the budget (and for paths it cannot find).
   bool grid_fallback = true;
+  /// [m] a start within robot_radius_m of an obstacle (not in it) is planned from the nearest
+  /// free cell at most this far away; the path begins with the short way out. A robot that
+  /// brushed an obstacle's margin (one seen late, a kerb) drives out instead of stopping for
+  /// good. 0 = such a start is refused (start_invalid).
+  double start_escape_m = 1.0;
   GridPlannerConfig grid;
   /// > 0: OMPL's seed (ompl::RNG::setSeed, before the planner is built) -> with
   /// max_iterations, repeatable plans (tests). 0: OMPL seeds itself from the clock.
