@@ -18,6 +18,7 @@
   <arg name="robot_radius_m" default="" doc="[m] obstacle inflation (config: 0.4)"/>
   <arg name="replan_period_s" default="" doc="[s] periodic replanning (config: 2; 0 = only on goals and map changes)"/>
   <arg name="cost_full_value" default="" doc="Grid value of vegetation cost 1: the map's vegetation_cost_max (config: 80)"/>
+  <arg name="cost_increase_factor" default="" doc="Replan at once when a map update raises the remaining path's cost by this factor (config: 1.5)"/>
   <arg name="window_margin_m" default="" doc="[m] unknown cells around map, robot and goal, so goals beyond the map are planned for (config: 0 = refused as goal_off_map)"/>
 
   <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
@@ -36,6 +37,7 @@
     <param if="$(eval robot_radius_m != '')" name="robot_radius_m" value="$(arg robot_radius_m)" type="double"/>
     <param if="$(eval replan_period_s != '')" name="replan_period_s" value="$(arg replan_period_s)" type="double"/>
     <param if="$(eval cost_full_value != '')" name="cost_full_value" value="$(arg cost_full_value)" type="int"/>
+    <param if="$(eval cost_increase_factor != '')" name="cost_increase_factor" value="$(arg cost_increase_factor)" type="double"/>
     <param if="$(eval window_margin_m != '')" name="window_margin_m" value="$(arg window_margin_m)" type="double"/>
   </node>
 </launch>

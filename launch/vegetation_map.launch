@@ -11,6 +11,8 @@
   <arg name="autosave_period" default="30.0" doc="[s] autosave period while the map changes (0 = only ~save and shutdown)"/>
   <arg name="ray_casting" default="false" doc="Clear free space along the beams (needs per-line origins; classified clouds carry none, so off)"/>
   <arg name="vegetation_lethal_probability" default="2.0" doc="P(v) at or above this is lethal in the cost grid (> 1 = never; e.g. 0.5 for a robot that must not drive on grass)"/>
+  <arg name="max_step" default="" doc="[m] a larger height step to a neighbour is lethal (config: 0.15)"/>
+  <arg name="obstacle_min_height" default="" doc="[m] a drivable patch this tall is an obstacle (config: 0.25)"/>
   <arg name="config" default="$(find vegetation_nav)/config/vegetation_map.yaml" doc="Parameter file loaded first (the defaults)"/>
 
   <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
@@ -23,5 +25,7 @@
     <param name="autosave_period_s" value="$(arg autosave_period)"/>
     <param name="ray_casting" value="$(arg ray_casting)"/>
     <param name="vegetation_lethal_probability" value="$(arg vegetation_lethal_probability)"/>
+    <param if="$(eval max_step != '')" name="max_step" value="$(arg max_step)" type="double"/>
+    <param if="$(eval obstacle_min_height != '')" name="obstacle_min_height" value="$(arg obstacle_min_height)" type="double"/>
   </node>
 </launch>

@@ -1,0 +1,170 @@
+// Test node of navigation_sim_live.test: the closed loop of launch/navigation_demo.launch over
+// ROS for a short course. sim_live (navigation world) + SweepAssembler -> RemissionClassifier
+// -> VegetationMap -> GlobalPlanner -> PathFollower -> cmd_vel in one manager, no prior map.
+// Fixture: a small remission model from a simulated campus drive of the same platform (seed 11,
+// truth labels: the model is not what is tested here), then the classifier is loaded into the
+// manager and a goal on the street up its first bend is sent (the straight line to it crosses
+// the lawn). Checks: the goal is reached (true pose within 1 m), the driven path stays off the
+// grass (share over truth vegetation), the planner solved and the map grew its cost grid.
+// follower_sim_live.test covers sim_live's streams and the follower alone.
+#include <geometry_msgs/PoseStamped.h>
+#include <gtest/gtest.h>
+#include <limits.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/NodeletLoad.h>
+#include <ros/ros.h>
+#include <std_msgs/String.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "vegetation_nav/core/evaluation/driven_path.hpp"
+#include "vegetation_nav/core/sim/scenarios.hpp"
+
+using namespace vegetation_nav;
+
+namespace {
+
+template <class M, class F>
+ros::Subscriber subscribe(ros::NodeHandle& nh, const std::string& topic, int queue, F f) {
+  return nh.subscribe<M>(topic, queue, boost::function<void(const boost::shared_ptr<const M>&)>(f));
+}
+std::mutex g_mutex;
+std::vector<geometry_msgs::PoseStamped> g_truth;
+std::vector<std::string> g_planner, g_follower;
+std::atomic<int> g_cost_grids{0};
+std::atomic<uint64_t> g_cost_cells{0};
+std::string g_bin, g_tmp;
+
+bool waitFor(const std::function<bool()>& done, double timeout) {
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::ok() && ros::WallTime::now() < end) {
+    {
+      std::lock_guard<std::mutex> lock(g_mutex);
+      if (done()) return true;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  return false;
+}
+
+int run(const std::string& cmd) {
+  const std::string full = cmd + " > " + g_tmp + "/log.txt 2>&1";
+  const int rc = std::system(full.c_str());
+  if (rc != 0) ADD_FAILURE() << "command failed (" << rc << "): " << cmd << " (log " << g_tmp << "/log.txt)";
+  return rc;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  for (const auto& x : v)
+    if (x == s) return true;
+  return false;
+}
+}  // namespace
+
+TEST(NavigationSimLive, ReachesAGoalAcrossTheLawnOnTheStreet) {
+  char exe[PATH_MAX] = {0};
+  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+  ASSERT_GT(n, 0);
+  g_bin = std::string(exe, size_t(n));
+  g_bin = g_bin.substr(0, g_bin.rfind('/'));
+  char tmpl[] = "/tmp/vegnav_navigation_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  g_tmp = tmpl;
+
+  ros::NodeHandle nh, pnh("~");
+  int seed = 2;
+  double course_x = 30.0;
+  pnh.getParam("seed", seed);
+  pnh.getParam("course_x", course_x);
+  sim::Scenario sc;
+  std::string why;
+  ASSERT_TRUE(sim::buildScenario("navigation", seed, 0.05, 0.0, &sc, &why)) << why;
+  // the goal: the street's centre line where it reaches x = course_x (after its first bend)
+  const sim::Waypoint* goal = nullptr;
+  for (const sim::Waypoint& w : sc.path)
+    if (w.x <= course_x) goal = &w;
+  ASSERT_NE(goal, nullptr);
+  const DrivenPathScore line = scorePolyline(
+      {Eigen::Vector2d(sc.path.front().x, sc.path.front().y), Eigen::Vector2d(goal->x, goal->y)}, sc.world);
+  ASSERT_GT(line.vegetation_m, 5.0) << "the straight line to the goal should cross the lawn";
+
+  // --- fixture: a remission model of the same platform on another world ---
+  ASSERT_EQ(run(g_bin + "/simulate --scenario campus --seed 11 --duration 40 --quiet --output " + g_tmp + "/campus"), 0);
+  ASSERT_EQ(run(g_bin + "/process_bag --quiet --mode fixed --bag " + g_tmp +
+                "/campus/campus.bag --truth-training-set " + g_tmp + "/train.csv"), 0);
+  ASSERT_EQ(run(g_bin + "/train_remission --input " + g_tmp + "/train.csv --output " + g_tmp +
+                "/model --search-samples 500 --train-samples 3000 --log2-l -5:-5 --log2-c 1:1"), 0);
+
+  std::vector<ros::Subscriber> subs;
+  subs.push_back(subscribe<geometry_msgs::PoseStamped>(nh, "/truth/pose", 100, [](const geometry_msgs::PoseStampedConstPtr& m) {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    g_truth.push_back(*m);
+  }));
+  subs.push_back(subscribe<std_msgs::String>(nh, "/planner_status", 50, [](const std_msgs::StringConstPtr& m) {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    g_planner.push_back(m->data);
+  }));
+  subs.push_back(subscribe<std_msgs::String>(nh, "/follower_status", 50, [](const std_msgs::StringConstPtr& m) {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    g_follower.push_back(m->data);
+  }));
+  subs.push_back(subscribe<nav_msgs::OccupancyGrid>(nh, "/cost", 2, [](const nav_msgs::OccupancyGridConstPtr& m) {
+    ++g_cost_grids;
+    g_cost_cells = static_cast<uint64_t>(m->info.width) * m->info.height;
+  }));
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+
+  // --- the classifier into the running manager (the model exists only now) ---
+  nh.setParam("/remission_classifier/model", g_tmp + "/model");
+  nh.setParam("/remission_classifier/lazy", true);
+  ros::ServiceClient load = nh.serviceClient<nodelet::NodeletLoad>("/navigation_manager/load_nodelet");
+  ASSERT_TRUE(load.waitForExistence(ros::Duration(30.0)));
+  nodelet::NodeletLoad srv;
+  srv.request.name = "/remission_classifier";
+  srv.request.type = "vegetation_nav/RemissionClassifier";
+  ASSERT_TRUE(load.call(srv));
+  ASSERT_TRUE(srv.response.success);
+
+  ASSERT_TRUE(waitFor([] { return !g_truth.empty(); }, 30.0)) << "sim_live is not running";
+  ros::Publisher goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
+  geometry_msgs::PoseStamped g;
+  g.header.frame_id = "map";
+  g.header.stamp = ros::Time::now();
+  g.pose.position.x = goal->x;
+  g.pose.position.y = goal->y;
+  g.pose.orientation.w = 1.0;
+  goal_pub.publish(g);
+  const size_t truth0 = [] { std::lock_guard<std::mutex> l(g_mutex); return g_truth.size(); }();
+
+  const bool reached = waitFor([] { return contains(g_follower, "goal_reached"); }, 90.0);
+  std::lock_guard<std::mutex> lock(g_mutex);
+  ASSERT_FALSE(g_truth.empty());
+  const auto& end = g_truth.back().pose.position;
+  DrivenPath driven;
+  for (size_t k = truth0 > 0 ? truth0 - 1 : 0; k < g_truth.size(); ++k)
+    driven.add(g_truth[k].pose.position.x, g_truth[k].pose.position.y);
+  const DrivenPathScore s = driven.score(sc.world);
+  ASSERT_TRUE(reached) << "the goal (" << goal->x << ", " << goal->y << ") was not reached; robot at ("
+                       << end.x << ", " << end.y << ") after " << s.length_m << " m";
+  EXPECT_LT(std::hypot(end.x - goal->x, end.y - goal->y), 1.0);
+  EXPECT_TRUE(contains(g_planner, "solved"));
+  EXPECT_GT(g_cost_grids.load(), 5);
+  EXPECT_GT(s.length_m, 0.9 * std::hypot(goal->x - sc.path.front().x, goal->y - sc.path.front().y));
+  EXPECT_LT(s.vegetationShare(), 0.02) << s.vegetation_m << " m of " << s.length_m << " m on grass "
+                                       << "(the straight line: " << line.vegetation_m << " m)";
+  if (std::getenv("VEGNAV_KEEP_TEST_DIR") == nullptr) (void)std::system(("rm -rf " + g_tmp).c_str());
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "node_navigation_sim_live");
+  return RUN_ALL_TESTS();
+}
