@@ -18,6 +18,7 @@ simplifier:
   max_failures: 100  # stop after this many consecutive attempts without gain [0, 1000000]
   seed: 1  # seed of the (deterministic) shortcut attempts [0, 18446744073709551615]
 grid_fallback: true  # grid A* when OMPL has no exact path in time
+start_escape_m: 1  # [m] a start within robot_radius_m of an obstacle is planned from the nearest free cell this close (0 = refused as start_invalid) [0, 100]
 grid:
   connectivity: 8  # 8 or 16 (adds the knight moves) [8, 16]
   heuristic_weight: 1  # A* heuristic weight (1 = optimal; w > 1 faster, at most w times worse) [1, 10]
@@ -32,3 +33,4 @@ robot_frame: "base_link"  # robot frame; its pose in the cost grid's frame is th
 tf_max_age_s: 1  # [s] an older robot pose is not planned from (0 = any age) [0, 3600]
 cost_full_value: 80  # cost grid value of vegetation cost 1 (the map's vegetation_cost_max) [1, 127]
 cost_lethal_value: 100  # cost grid values from here up are lethal [1, 127]
+window_margin_m: 0  # [m] unknown cells around the map, the robot and the goal: goals beyond the map are planned for (0 = goals off the map are refused) [0, 1000]

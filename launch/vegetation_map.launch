@@ -22,6 +22,8 @@
   <arg name="autosave_period" default="" doc="[s] autosave period while the map changes, 0 = only ~save and shutdown (config: 30)"/>
   <arg name="ray_casting" default="" doc="Clear free space along the beams (config: false)"/>
   <arg name="vegetation_lethal_probability" default="" doc="P(v) at or above this is lethal in the cost grid; > 1 = never, e.g. 0.5 for a robot that must not drive on grass (config: 2)"/>
+  <arg name="max_step" default="" doc="[m] a larger height step to a neighbour is lethal (config: 0.15)"/>
+  <arg name="obstacle_min_height" default="" doc="[m] a drivable patch this tall is an obstacle (config: 0.25)"/>
 
   <arg name="_mode" value="$(eval 'load' if manager else 'standalone')"/>
   <node pkg="nodelet" type="nodelet" name="vegetation_map" machine="$(arg machine)" launch-prefix="$(arg launch_prefix)"
@@ -38,5 +40,7 @@
     <param if="$(eval autosave_period != '')" name="autosave_period_s" value="$(arg autosave_period)" type="double"/>
     <param if="$(eval ray_casting != '')" name="ray_casting" value="$(arg ray_casting)" type="bool"/>
     <param if="$(eval vegetation_lethal_probability != '')" name="vegetation_lethal_probability" value="$(arg vegetation_lethal_probability)" type="double"/>
+    <param if="$(eval max_step != '')" name="max_step" value="$(arg max_step)" type="double"/>
+    <param if="$(eval obstacle_min_height != '')" name="obstacle_min_height" value="$(arg obstacle_min_height)" type="double"/>
   </node>
 </launch>
