@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <boost/make_shared.hpp>
-#include <cmath>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -155,28 +154,16 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
   void takeGrid(const nav_msgs::OccupancyGridConstPtr& msg) {
     std::string why;
     const std::string frame = tfFrameId(msg->header.frame_id);
-    planning::CostGrid grid;
-    std::shared_ptr<const planning::CostField> field;
     planning::Pose2 robot;
     const bool have_robot = !frame.empty() &&
         latestPose2(*tf_buffer_, frame, config_.robot_frame, ros::Time::now(), 0.0, &robot, nullptr);
-    if (!frame.empty() && fromMsg(*msg, &grid, &why, config_.cost_full_value, config_.cost_lethal_value)) {
-      const double m = config_.window_margin_m;
-      if (m > 0) {
-        double x0 = grid.origin_x, y0 = grid.origin_y, x1 = grid.maxX(), y1 = grid.maxY();
-        auto hold = [&](double x, double y) {
-          x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
-        };
-        if (have_robot) hold(robot.x, robot.y);
-        if (replanner_->hasGoal() && frame == frame_) hold(replanner_->goal().x, replanner_->goal().y);
-        grid = grid.extendedTo(x0 - m, y0 - m, x1 + m, y1 + m);
-      }
-      try {
-        field = std::make_shared<const planning::CostField>(grid, config_.replanner.planner.cost);
-      } catch (const std::exception& e) {
-        why = e.what();
-      }
-    }
+    std::vector<std::pair<double, double>> hold;
+    if (have_robot) hold.emplace_back(robot.x, robot.y);
+    if (replanner_->hasGoal() && frame == frame_) hold.emplace_back(replanner_->goal().x, replanner_->goal().y);
+    std::shared_ptr<const planning::CostField> field;
+    if (!frame.empty())
+      field = costFieldFromMsg(*msg, config_.replanner.planner.cost, config_.cost_full_value,
+                               config_.cost_lethal_value, &why, config_.window_margin_m, hold);
     if (!field || frame.empty()) {
       ++board_.grids_rejected;
       NODELET_ERROR_THROTTLE(5.0, "GlobalPlanner: cost grid rejected (%lu so far): %s", static_cast<unsigned long>(board_.grids_rejected.load()),

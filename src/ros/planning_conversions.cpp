@@ -60,9 +60,18 @@ bool fromMsg(const nav_msgs::OccupancyGrid& msg, CostGrid* out, std::string* why
 
 std::shared_ptr<const planning::CostField> costFieldFromMsg(
     const nav_msgs::OccupancyGrid& msg, const planning::CostModelConfig& model,
-    int full_cost_value, int lethal_value, std::string* why) {
+    int full_cost_value, int lethal_value, std::string* why, double margin_m,
+    const std::vector<std::pair<double, double>>& hold) {
   CostGrid grid;
   if (!fromMsg(msg, &grid, why, full_cost_value, lethal_value)) return nullptr;
+  if (margin_m > 0) {
+    double x0 = grid.origin_x, y0 = grid.origin_y, x1 = grid.maxX(), y1 = grid.maxY();
+    for (const auto& p : hold) {
+      x0 = std::min(x0, p.first), y0 = std::min(y0, p.second);
+      x1 = std::max(x1, p.first), y1 = std::max(y1, p.second);
+    }
+    grid = grid.extendedTo(x0 - margin_m, y0 - margin_m, x1 + margin_m, y1 + margin_m);
+  }
   try {
     return std::make_shared<const planning::CostField>(grid, model);
   } catch (const std::exception& e) {

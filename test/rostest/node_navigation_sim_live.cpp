@@ -131,7 +131,7 @@ TEST(NavigationSimLive, ReachesTheGoalInClosedLoopWithNoPriorMap) {
   nh.setParam("/remission_classifier/model", g_tmp + "/model");
   nh.setParam("/remission_classifier/lazy", true);
   ros::ServiceClient load = nh.serviceClient<nodelet::NodeletLoad>("/navigation_manager/load_nodelet");
-  ASSERT_TRUE(load.waitForExistence(ros::Duration(30.0)));
+  ASSERT_TRUE(load.waitForExistence(ros::Duration(90.0)));  // a loaded 2-core machine
   nodelet::NodeletLoad srv;
   srv.request.name = "/remission_classifier";
   srv.request.type = "vegetation_nav/RemissionClassifier";

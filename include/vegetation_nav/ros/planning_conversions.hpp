@@ -12,6 +12,8 @@
 
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 #include <vector>
 
 #include "vegetation_nav/core/planning/cost_field.hpp"
@@ -29,10 +31,14 @@ bool fromMsg(const nav_msgs::OccupancyGrid& msg, planning::CostGrid* out, std::s
              int full_cost_value = 99, int lethal_value = 100);
 
 /// fromMsg() and the CostField prepared from it (the slow part: inflation, components).
-/// Null + *why when the message or the model is bad.
+/// With margin_m > 0 the grid is first extended by unknown cells so that it holds every point
+/// of `hold` (x, y in the grid's frame: robot, goal) and margin_m [m] around them and the map:
+/// a goal beyond the map is planned for (no prior map). Null + *why when the message or the
+/// model is bad.
 std::shared_ptr<const planning::CostField> costFieldFromMsg(
     const nav_msgs::OccupancyGrid& msg, const planning::CostModelConfig& model,
-    int full_cost_value, int lethal_value, std::string* why);
+    int full_cost_value, int lethal_value, std::string* why, double margin_m = 0.0,
+    const std::vector<std::pair<double, double>>& hold = {});
 
 /// CostGrid -> OccupancyGrid in `frame_id`: unknown -1, lethal `lethal_value`, a cost c
 /// round(c * full_cost_value). The inverse of fromMsg for integral values in [0, full] and the
