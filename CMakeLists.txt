@@ -215,6 +215,16 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/process_bag_map.sh
             ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
             ${CMAKE_CURRENT_BINARY_DIR}/process_bag_map)
+  # Users' own data: train_remission --feature-box, evaluate_remission --model --test-set.
+  add_test(NAME remission_user_data
+    COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/remission_user_data.sh
+            ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
+            ${CMAKE_CURRENT_BINARY_DIR}/remission_user_data)
+  # rviz/vegetation_nav.rviz under Xvfb: not blank, green and blue map cells.
+  add_test(NAME rviz_render
+    COMMAND ${PROJECT_SOURCE_DIR}/test/scripts/rviz_render.sh
+            ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}
+            ${CMAKE_CURRENT_BINARY_DIR}/rviz_render)
   file(GLOB VEGNAV_LAUNCH_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/launch/*.launch)
   foreach(l ${VEGNAV_LAUNCH_FILES})
     roslaunch_add_file_check(${l} USE_TEST_DEPENDENCIES)

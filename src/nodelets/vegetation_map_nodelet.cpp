@@ -64,6 +64,9 @@ class VegetationMapNodelet : public nodelet::Nodelet {
       else
         NODELET_ERROR("VegetationMap: %s", message.c_str());
     }
+    // Nothing to publish before the first sweep: a 0 x 0 grid would only confuse the planner
+    // and rviz. A resumed map is published at once.
+    changed_ = map_->tree().size() > 0;
     saver_ = std::make_unique<MapSaver>(map_.get(), &map_mutex_, config_.map_file, getName());
     tf_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
@@ -206,7 +209,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
   Sweep sweep_;
   std::vector<float> p_;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
-  bool changed_ = true;
+  bool changed_ = false;
   std::atomic<uint64_t> clouds_rejected_{0};
   ReconfigureServer<VegetationMapReconfigureConfig, VegetationMapNodeletConfig> reconfigure_;
 };

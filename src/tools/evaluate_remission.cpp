@@ -39,7 +39,11 @@ void usage() {
                "         [--coarse] [--save PREFIX] [--write-training-set FILE.csv]\n"
                "         [--write-test-set FILE.csv] [--collect-only] [--model PREFIX] [--quiet]\n"
                "         [--write-errors FILE.csv] [--exclude LIST] [--skip-baselines]\n"
+               "         [--test-set FILE.csv]\n"
                "  --model PREFIX      evaluate this model instead of training one\n"
+               "  --test-set F        score on this labelled CSV (training-set format: range,\n"
+               "                      incidence,remission,label) instead of the test world; with\n"
+               "                      --model nothing is simulated and the baselines are skipped\n"
                "  --write-errors F    misclassified test points (with true material) as CSV\n"
                "  --write-predictions F  every test point with p, outcome and unmasked p as CSV\n"
                "  --coverage-bins R,I,M   training-coverage mask bins (default 16,12,24)\n"
@@ -101,6 +105,7 @@ struct Options {
   int threads = 2;
   bool coarse = false, quiet = false, collect_only = false, skip_baselines = false;
   std::string save_prefix, csv_out, test_csv_out, model_in, errors_out, exclude = "curb";
+  std::string test_set_in;  ///< a user's labelled CSV instead of the simulated test world
   std::string labels = "self", vibration_model, predictions_out;
   RemissionCoverageConfig coverage_config;
   std::vector<uint64_t> vibration_seeds;
@@ -171,6 +176,8 @@ int parseOptions(int argc, char** argv, Options* out) {
       o.csv_out = next();
     else if (a == "--write-test-set")
       o.test_csv_out = next();
+    else if (a == "--test-set")
+      o.test_set_in = next();
     else if (a == "-h" || a == "--help") {
       usage();
       return 0;
@@ -180,6 +187,7 @@ int parseOptions(int argc, char** argv, Options* out) {
       return 2;
     }
   }
+  if (!o.test_set_in.empty() && !o.model_in.empty()) o.skip_baselines = true;  // nothing to train them on
   if (o.train_seeds.empty()) o.train_seeds = {o.seed + 100, o.seed + 101};
   if (o.vibration_seeds.empty()) o.vibration_seeds = {o.seed + 200, o.seed + 201};
   if (o.labels != "self" && o.labels != "truth") {
@@ -219,6 +227,35 @@ int parseOptions(int argc, char** argv, Options* out) {
     }
   }
   return -1;
+}
+
+/// A user's labelled CSV (training-set format) as test points of unknown material; points
+/// beyond max_range are counted in *n_beyond and left out, as the classifier gives them no
+/// evidence.
+bool readTestSet(const std::string& path, double max_range, std::vector<LabelledPoint>* out,
+                 uint64_t* n_beyond, std::string* err) {
+  std::vector<TrainingSample> samples;
+  if (!readTrainingSetCsv(path, &samples, err)) return false;
+  for (const TrainingSample& s : samples) {
+    if (!(s.range <= max_range)) {
+      ++*n_beyond;
+      continue;
+    }
+    LabelledPoint p;
+    p.range = s.range;
+    p.incidence = s.incidence;
+    p.remission = s.remission;
+    p.roughness = 0.0f;
+    p.roughness_valid = false;
+    p.label = s.label;
+    p.material = Material::None;
+    out->push_back(p);
+  }
+  if (out->empty()) {
+    *err = path + ": no labelled point within the max range";
+    return false;
+  }
+  return true;
 }
 
 /// Labelled training points from the training worlds: self-supervised (vibration labels,
@@ -322,22 +359,33 @@ int main(int argc, char** argv) {
   std::vector<LabelledPoint> train;
   SimSweepInfo info;
   double train_label_agreement = 1.0, vibration_cv = 0.0;
-  if (!collectTraining(o, &train, &info, &train_label_agreement, &vibration_cv, &n_excluded_train, &err)) {
+  // A saved model scored on a user's CSV needs no simulated world at all.
+  const bool simulate_training = o.model_in.empty() || o.test_set_in.empty();
+  if (simulate_training &&
+      !collectTraining(o, &train, &info, &train_label_agreement, &vibration_cv, &n_excluded_train, &err)) {
     std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
     return 1;
   }
   const std::string sensor = info.sensor, platform = info.platform + "/" + info.tilt_mode;
   std::vector<LabelledPoint> test;
   SimSweepInfo test_info;
-  if (!collect("test", o.seed, o.duration, o.max_range, o.excluded, &test, &n_excluded_test, &test_info,
-               &err)) {
+  if (!o.test_set_in.empty()) {
+    if (!readTestSet(o.test_set_in, o.max_range, &test, &n_excluded_test, &err)) {
+      std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "test set %s: %zu points within %g m (%llu beyond)\n", o.test_set_in.c_str(),
+                 test.size(), o.max_range, static_cast<unsigned long long>(n_excluded_test));
+  } else if (!collect("test", o.seed, o.duration, o.max_range, o.excluded, &test, &n_excluded_test,
+                      &test_info, &err)) {
     std::fprintf(stderr, "evaluate_remission: simulating test seed: %s\n", err.c_str());
     return 1;
   }
   const double t_sim = now();
-  std::fprintf(stderr, "test world seed %llu: %llu sweeps, %zu points (%.1f s simulating)\n",
-               static_cast<unsigned long long>(o.seed),
-               static_cast<unsigned long long>(test_info.sweeps), test.size(), t_sim - t0);
+  if (o.test_set_in.empty())
+    std::fprintf(stderr, "test world seed %llu: %llu sweeps, %zu points (%.1f s simulating)\n",
+                 static_cast<unsigned long long>(o.seed),
+                 static_cast<unsigned long long>(test_info.sweeps), test.size(), t_sim - t0);
 
   std::vector<std::vector<double>> X;
   std::vector<int> y;
@@ -408,7 +456,7 @@ int main(int argc, char** argv) {
       return 1;
     }
     coverage = clf.coverage();
-    if (coverage.empty() && o.coverage_config.min_samples > 0) {
+    if (coverage.empty() && o.coverage_config.min_samples > 0 && !X.empty()) {
       // A model without a coverage mask: give it the one of this run's training data.
       coverage = RemissionCoverage::forModel(*svm, X, o.coverage_config);
       if (!clf.setModel(svm, &err, &coverage)) {
@@ -448,7 +496,10 @@ int main(int argc, char** argv) {
     std::printf("vibration_cv_accuracy: %.6f\n", vibration_cv);
     std::printf("train_label_agreement: %.6f\n", train_label_agreement);
   }
-  std::printf("test_seed: %llu\n", static_cast<unsigned long long>(o.seed));
+  if (o.test_set_in.empty())
+    std::printf("test_seed: %llu\n", static_cast<unsigned long long>(o.seed));
+  else
+    std::printf("test_set: %s\n", o.test_set_in.c_str());
   std::printf("train_seeds:");
   for (uint64_t s : o.train_seeds) std::printf(" %llu", static_cast<unsigned long long>(s));
   std::printf("\n");

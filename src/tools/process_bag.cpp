@@ -45,6 +45,8 @@
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/sim/material.hpp"
 #include "vegetation_nav/ros/bag_reader.hpp"
+#include "vegetation_nav/ros/bag_writer.hpp"
+#include "vegetation_nav/ros/map_conversions.hpp"
 #include "vegetation_nav/ros/conversions.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
@@ -319,6 +321,38 @@ struct Figures {
     add(std::string(b) + "\n");
   }
 };
+
+/// The final map as the VegetationMap nodelet publishes it (/vegetation, /elevation, /cost,
+/// /markers), latched, so `rosbag play map.bag` shows it in rviz beside a classified bag. Stamp 0:
+/// rviz then takes the latest transform, whatever the player's clock.
+bool writeMapBag(const std::string& path, const MapLayers& layers, const MapStage& mapping,
+                 double end_time, std::string* err) {
+  try {
+    rosbag::Bag bag(path + ".partial", rosbag::bagmode::Write);
+    const ros::Time t(std::max(end_time, 1.0)), stamp(0);
+    const std::string& frame = mapping.frame();
+    const VegetationMapNodeletConfig& c = mapping.config();
+    nav_msgs::OccupancyGrid g;
+    toOccupancyGrid(layers.vegetation, frame, stamp, &g);
+    writeLatched(&bag, "/vegetation", t, g);
+    elevationToOccupancyGrid(layers.elevation, c.elevation_min_m, c.elevation_max_m, frame, stamp, &g);
+    writeLatched(&bag, "/elevation", t, g);
+    toOccupancyGrid(layers.cost, frame, stamp, &g);
+    writeLatched(&bag, "/cost", t, g);
+    visualization_msgs::MarkerArray m;
+    surfaceMarkers(layers, frame, stamp, c.max_markers, &m);
+    writeLatched(&bag, "/markers", t, m);
+    bag.close();
+  } catch (const std::exception& e) {
+    *err = path + ": " + e.what();
+    return false;
+  }
+  if (std::rename((path + ".partial").c_str(), path.c_str()) != 0) {
+    *err = path + ": cannot rename the finished bag";
+    return false;
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -666,6 +700,7 @@ int main(int argc, char** argv) {
     const int scale = layers.vegetation.sizeX() * layers.vegetation.sizeY() < 2000000 ? 2 : 1;
     Image picture = vegetationPicture(layers.vegetation, layers.cost, scale);
     wrote("vegetation_png", d + "vegetation_map.png", writePng(d + "vegetation_map.png", picture, &err));
+    wrote("map_bag", d + "map.bag", writeMapBag(d + "map.bag", layers, *mapping, reader.endTime(), &err));
 
     // --- metrics against the truth raster
     if (world) {

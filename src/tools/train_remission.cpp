@@ -1,7 +1,8 @@
 // Trains the remission classifier from a training-set CSV (see training_set.hpp / README):
 //   train_remission --input set.csv --output model/prefix [--sensor S] [--mounting M] ...
-// Writes <prefix>.model (libsvm) and <prefix>.meta; prints one line per grid point and the
-// result as `key: value` lines.
+// Writes <prefix>.model (libsvm) and <prefix>.meta; shows one progress line per grid point on
+// stderr and prints the result as `key: value` lines on stdout.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +24,7 @@ void usage() {
       "         [--mounting NAME] [--max-range M] [--min-probability P] [--threads N]\n"
       "         [--search-samples N] [--train-samples N] [--seed N] [--coarse]\n"
       "         [--log2-l MIN:MAX] [--log2-c MIN:MAX] [--coverage-bins R,I,M]\n"
-      "         [--coverage-min-samples N]\n"
+      "         [--coverage-min-samples N] [--feature-box R0:R1,I0:I1,M0:M1]\n"
       "  SET.csv: header naming at least range,incidence,remission,label (1 = vegetation)\n"
       "  --max-range M        train only on points closer than M m (default 5.0)\n"
       "  --min-probability P  skip samples whose labeller confidence is below P (0)\n"
@@ -33,7 +34,10 @@ void usage() {
       "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n"
       "  --coverage-bins R,I,M     bins of the training-coverage mask over the feature box\n"
       "                            (default 16,12,24); points in bins with fewer than\n"
-      "  --coverage-min-samples N  N training samples (default 3; 0 = no mask) get p = prior\n");
+      "  --coverage-min-samples N  N training samples (default 3; 0 = no mask) get p = prior\n"
+      "  --feature-box R0:R1,I0:I1,M0:M1  the box the features must lie in (range [m],\n"
+      "                       incidence [rad], raw remission), e.g. the sensor's remission\n"
+      "                       scale; samples outside it are reported per axis and left out\n");
 }
 }  // namespace
 
@@ -43,6 +47,8 @@ int main(int argc, char** argv) {
   SvmTrainConfig tc;
   tc.max_train_samples = 20000;
   RemissionCoverageConfig cc;
+  bool have_box = false;
+  double box[3][2] = {{0, 0}, {0, 0}, {0, 0}};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
@@ -74,6 +80,15 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "train_remission: --coverage-bins wants R,I,M\n");
         return 2;
       }
+    } else if (a == "--feature-box") {
+      const std::string v = next();
+      if (std::sscanf(v.c_str(), "%lf:%lf,%lf:%lf,%lf:%lf", &box[0][0], &box[0][1], &box[1][0],
+                      &box[1][1], &box[2][0], &box[2][1]) != 6 ||
+          !(box[0][0] < box[0][1] && box[1][0] < box[1][1] && box[2][0] < box[2][1])) {
+        std::fprintf(stderr, "train_remission: --feature-box wants R0:R1,I0:I1,M0:M1 with min < max\n");
+        return 2;
+      }
+      have_box = true;
     } else if (a == "--coverage-min-samples")
       cc.min_samples = vegetation_nav::tools::argInt(next());
     else if (a == "--log2-l" || a == "--log2-c") {
@@ -114,7 +129,8 @@ int main(int argc, char** argv) {
   }
   std::vector<std::vector<double>> X;
   std::vector<int> y;
-  std::size_t skipped_range = 0, skipped_prob = 0;
+  std::size_t skipped_range = 0, skipped_prob = 0, outside_box = 0;
+  std::size_t outside_axis[3][2] = {{0, 0}, {0, 0}, {0, 0}};  // below min, above max
   for (const TrainingSample& s : samples) {
     if (!(s.range <= max_range)) {
       ++skipped_range;
@@ -124,8 +140,47 @@ int main(int argc, char** argv) {
       ++skipped_prob;
       continue;
     }
+    if (have_box) {
+      const double f[3] = {s.range, s.incidence, s.remission};
+      bool out = false;
+      for (int k = 0; k < 3; ++k) {
+        // NaN fails both comparisons; count it as above the box.
+        if (f[k] < box[k][0]) {
+          ++outside_axis[k][0];
+          out = true;
+        } else if (!(f[k] <= box[k][1])) {
+          ++outside_axis[k][1];
+          out = true;
+        }
+      }
+      if (out) {
+        ++outside_box;
+        continue;
+      }
+    }
     X.push_back({s.range, s.incidence, s.remission});
     y.push_back(s.label);
+  }
+  if (have_box && outside_box > 0) {
+    // A set outside the box it should lie in is almost always a unit or scale mix-up (degrees
+    // for radians, another sensor's remission scale): say so loudly, per axis.
+    static const char* kAxis[3] = {"range [m]", "incidence [rad]", "remission"};
+    std::fprintf(stderr,
+                 "train_remission: WARNING: %zu of %zu samples (%.1f %%) lie outside the feature box "
+                 "and are left out:\n",
+                 outside_box, samples.size() - skipped_range - skipped_prob,
+                 100.0 * static_cast<double>(outside_box) /
+                     static_cast<double>(std::max<std::size_t>(1, samples.size() - skipped_range - skipped_prob)));
+    for (int k = 0; k < 3; ++k)
+      if (outside_axis[k][0] + outside_axis[k][1] > 0)
+        std::fprintf(stderr, "  %s: %zu below %g, %zu above %g\n", kAxis[k], outside_axis[k][0],
+                     box[k][0], outside_axis[k][1], box[k][1]);
+  }
+  std::printf("samples_outside_box: %zu\n", outside_box);
+  if (y.empty()) {
+    std::fprintf(stderr, "train_remission: no sample left to train on%s\n",
+                 outside_box > 0 ? " (all outside the feature box: check units and sensor)" : "");
+    return 1;
   }
   std::size_t n_veg = 0;
   for (int v : y) n_veg += static_cast<std::size_t>(v);
@@ -135,9 +190,8 @@ int main(int argc, char** argv) {
               y.size() - n_veg);
   std::fflush(stdout);
   auto progress = [](const SvmGridPoint& g, std::size_t done, std::size_t total) {
-    std::printf("grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.5f\n", done, total, g.log2_l,
-                g.log2_c, g.cv_accuracy);
-    std::fflush(stdout);
+    std::fprintf(stderr, "grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.5f\n", done, total,
+                 g.log2_l, g.log2_c, g.cv_accuracy);
   };
   auto svm = SvmClassifier::train(X, y, tc, progress, &err);
   if (!svm) {

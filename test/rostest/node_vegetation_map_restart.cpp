@@ -33,9 +33,11 @@ namespace {
 std::mutex g_mutex;
 nav_msgs::OccupancyGrid::ConstPtr g_grid;
 std::string g_tmp, g_map_file;
+int g_empty_grids = 0;  // 0 x 0 grids: never published, not even before the first sweep
 
 void onGrid(const nav_msgs::OccupancyGrid::ConstPtr& m) {
   std::lock_guard<std::mutex> l(g_mutex);
+  if (m->info.width == 0 || m->info.height == 0) ++g_empty_grids;
   g_grid = m;
 }
 
@@ -140,6 +142,10 @@ TEST(VegetationMapRestart, MapSurvivesSigkill) {
   ros::Subscriber sub = nh.subscribe("/test_vegetation", 5, onGrid);
   for (int i = 0; i < 200 && pub.getNumSubscribers() == 0; ++i) usleep(50000);
   ASSERT_GT(pub.getNumSubscribers(), 0u) << "the nodelet did not subscribe";
+  for (int i = 0; i < 20; ++i) {  // a few publish periods with no sweep: no grid may come out
+    ros::spinOnce();
+    usleep(50000);
+  }
   for (int k = 0; k < 5; ++k) {
     pub.publish(makeCloud(ros::Time::now()));
     usleep(200000);
@@ -148,6 +154,10 @@ TEST(VegetationMapRestart, MapSurvivesSigkill) {
   ASSERT_TRUE(waitForMappedGrid(15.0, &lawn, &street));
   EXPECT_GE(lawn, 95);
   EXPECT_LE(street, 5);
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    EXPECT_EQ(g_empty_grids, 0) << "a 0 x 0 grid was published before the first sweep";
+  }
   VegetationMap saved{VegetationMapConfig()};
   std::string err;
   bool autosaved = false;

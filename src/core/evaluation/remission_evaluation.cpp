@@ -66,7 +66,8 @@ std::string RemissionScores::report() const {
   for (std::size_t m = 0; m < materials.as_street.size(); ++m) {
     const Material mat = static_cast<Material>(m);
     const uint64_t n = materials.as_street[m] + materials.as_vegetation[m];
-    if (!n) continue;
+    // None: a point of unknown material (a user's labelled CSV), not broken down.
+    if (!n || mat == Material::None) continue;
     const uint64_t wrong = isVegetation(mat) ? materials.as_street[m] : materials.as_vegetation[m];
     r += kv(std::string("remission_errors_") + sim::materialName(mat), wrong);
     r += kv(std::string("remission_points_") + sim::materialName(mat), n);
