@@ -34,7 +34,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include "tool_args.hpp"
@@ -42,6 +41,7 @@
 #include "vegetation_nav/core/datasets/remission_model.hpp"
 #include "vegetation_nav/core/datasets/selfsup_dataset.hpp"
 #include "vegetation_nav/core/evaluation/border_distance.hpp"
+#include "vegetation_nav/core/map/map_score.hpp"
 #include "vegetation_nav/core/evaluation/confusion.hpp"
 #include "vegetation_nav/core/learning/svm.hpp"
 #include "vegetation_nav/core/map/vegetation_map.hpp"
@@ -252,37 +252,6 @@ bool collectCampusTraining(const std::vector<uint64_t>& seeds, double duration,
                    static_cast<unsigned long long>(info->sweeps), veg, street);
   }
   return true;
-}
-
-/// Truth class of a 0.1 m map column from the 2 x 2 raster cells it covers (at 0.05 m).
-struct ColumnTruth {
-  int veg = 0, street = 0, other = 0;
-  Material majority = Material::None;
-  bool pure() const { return veg == 4 || street == 4; }
-};
-
-ColumnTruth columnTruth(const sim::World& w, double cx, double cy, double res) {
-  ColumnTruth t;
-  int counts[static_cast<int>(Material::Count)] = {0};
-  const double q = 0.25 * res;
-  for (int dy = -1; dy <= 1; dy += 2)
-    for (int dx = -1; dx <= 1; dx += 2) {
-      const Material m = w.materialAt(cx + dx * q, cy + dy * q);
-      ++counts[static_cast<int>(m)];
-      if (isVegetation(m))
-        ++t.veg;
-      else if (isStreet(m))
-        ++t.street;
-      else
-        ++t.other;
-    }
-  int best = 0;
-  for (int m = 0; m < static_cast<int>(Material::Count); ++m)
-    if (counts[m] > best) {
-      best = counts[m];
-      t.majority = static_cast<Material>(m);
-    }
-  return t;
 }
 
 }  // namespace
@@ -518,7 +487,7 @@ int main(int argc, char** argv) {
   MaterialConfusion point_materials;
   ErrorsByBorderDistance point_border(0.1, 1.0);
   std::unique_ptr<BorderDistanceMap> border;
-  std::unordered_set<uint32_t> seen;  // columns hit by a point within max_range (packed keys)
+  SeenColumns seen;  // columns hit by a point within max_range
   RemissionStats rstats;
   std::vector<float> p;
   double t_classify = 0, t_insert = 0, t_layers = 0;
@@ -564,9 +533,7 @@ int main(int argc, char** argv) {
       const SweepPoint& pt = sw.points[k];
       if (!pt.valid() || !(pt.range <= max_range)) continue;
       const Eigen::Vector3d m = map_T_odom * Eigen::Vector3d(pt.x, pt.y, pt.z);
-      octomap::OcTreeKey key;
-      if (map.tree().coordToKeyChecked(m.x(), m.y(), m.z(), key))
-        seen.insert(static_cast<uint32_t>(key[0]) | (static_cast<uint32_t>(key[1]) << 16));
+      seen.add(map, m.x(), m.y(), m.z());
       if (p[k] == prior) continue;  // no evidence
       const Material mat = truth[k];
       if (exclude_curb && mat == Material::Curb) continue;
@@ -597,95 +564,33 @@ int main(int argc, char** argv) {
   // --------------------------------------------------------------------- map scoring
   std::fprintf(stderr, "evaluate_map: scoring %zu map columns seen within %.1f m\n", seen.size(),
                max_range);
-  BinaryConfusion cells, pure_cells, strict_cells;
-  uint64_t tied_cells = 0, tied_as_vegetation = 0;
-  MaterialConfusion cell_materials;
   ErrorsByBorderDistance cell_border(0.1, 1.0);
-  uint64_t surface_seen = 0, surface_no_evidence = 0, obstacles_with_evidence = 0, off_ground = 0;
-  uint64_t other_cells = 0, layer_mismatches = 0;
+  uint64_t layer_mismatches = 0;
   FILE* ef = errors_out.empty() ? nullptr : std::fopen(errors_out.c_str(), "w");
   if (ef) std::fprintf(ef, "x,y,z,truth,material,veg_subcells,p_vegetation,count,border_m\n");
-  {
-    int kx0 = 65535, ky0 = 65535, kx1 = 0, ky1 = 0;
-    for (uint32_t c : seen) {
-      kx0 = std::min<int>(kx0, c & 0xFFFF);
-      kx1 = std::max<int>(kx1, c & 0xFFFF);
-      ky0 = std::min<int>(ky0, c >> 16);
-      ky1 = std::max<int>(ky1, c >> 16);
-    }
-    const double res = map.tree().getResolution();
-    std::vector<SurfacePatch> patches;
-    const MapLayers& layers = map.layers();
-    for (int ty = ky0; ty <= ky1; ty += 64)
-      for (int tx = kx0; tx <= kx1; tx += 64) {
-        patches.clear();
-        map.extractSurfacesKeys(tx, ty, tx + 63, ty + 63, &patches);
-        std::size_t i = 0;
-        while (i < patches.size()) {
-          std::size_t j = i + 1;
-          while (j < patches.size() && patches[j].kx == patches[i].kx &&
-                 patches[j].ky == patches[i].ky)
-            ++j;
-          const SurfacePatch* col = &patches[i];
-          const std::size_t n = j - i;
-          i = j;
-          const uint32_t key = static_cast<uint32_t>(col->kx) | (static_cast<uint32_t>(col->ky) << 16);
-          if (!seen.count(key)) continue;
-          ColumnState st;
-          const int d = map.drivablePatch(col, n, &st);
-          const SurfacePatch& s = col[d];
-          // the incrementally maintained layers must agree with a fresh extraction
-          int lx, ly;
-          if (layers.vegetation.cellOf(s.x, s.y, &lx, &ly)) {
-            const int8_t v = s.count ? static_cast<int8_t>(std::lround(100.0 * s.p_vegetation)) : -1;
-            if (layers.vegetation.at(lx, ly) != v || layers.state.at(lx, ly) != uint8_t(st))
-              ++layer_mismatches;
-          } else {
+  const MapLayers& layers = map.layers();
+  MapScoreOptions score_options;
+  score_options.exclude_curb = exclude_curb;
+  const MapScore score = scoreMap(
+      map, *world, seen, score_options,
+      [&](const SurfacePatch& s, ColumnState st) {
+        // the incrementally maintained layers must agree with a fresh extraction
+        int lx, ly;
+        if (layers.vegetation.cellOf(s.x, s.y, &lx, &ly)) {
+          const int8_t v = s.count ? static_cast<int8_t>(std::lround(100.0 * s.p_vegetation)) : -1;
+          if (layers.vegetation.at(lx, ly) != v || layers.state.at(lx, ly) != uint8_t(st))
             ++layer_mismatches;
-          }
-          if (st != ColumnState::Surface) {
-            if (s.count) ++obstacles_with_evidence;
-            continue;
-          }
-          const ColumnTruth t = columnTruth(*world, s.x, s.y, res);
-          if (std::abs(s.z - world->heightAt(s.x, s.y)) > 0.2) {
-            ++off_ground;
-            continue;
-          }
-          if (exclude_curb && t.majority == Material::Curb) continue;
-          // Truth: the class of at least three of the cell's four 0.05 m truth cells. A 2:2
-          // cell (a class border through the cell) is right either way: reported apart, and
-          // in the strict variant counted as vegetation.
-          const bool has_class = t.veg >= 2 || t.street >= 2;
-          if (!has_class) {
-            ++other_cells;
-            continue;
-          }
-          ++surface_seen;
-          if (s.count == 0) {
-            ++surface_no_evidence;
-            continue;
-          }
-          const bool pred = s.p_vegetation >= 0.5f;
-          const bool tie = t.veg == 2 && t.street == 2;
-          strict_cells.add(t.veg >= 2, pred);
-          if (tie) {
-            ++tied_cells;
-            tied_as_vegetation += pred;
-            continue;
-          }
-          const bool truth_veg = t.veg >= 3;
-          cells.add(truth_veg, pred);
-          if (t.pure()) pure_cells.add(truth_veg, pred);
-          cell_materials.add(t.majority, pred);
-          const double bd = border->at(s.x, s.y);
-          cell_border.add(bd, truth_veg, pred);
-          if (ef && pred != truth_veg)
-            std::fprintf(ef, "%.3f,%.3f,%.3f,%d,%s,%d,%.4f,%u,%.3f\n", s.x, s.y, s.z, truth_veg,
-                         sim::materialName(t.majority), t.veg, s.p_vegetation, s.count, bd);
+        } else {
+          ++layer_mismatches;
         }
-      }
-  }
+      },
+      [&](const SurfacePatch& s, const ColumnTruth& t, bool truth_veg, bool pred) {
+        const double bd = border->at(s.x, s.y);
+        cell_border.add(bd, truth_veg, pred);
+        if (ef && pred != truth_veg)
+          std::fprintf(ef, "%.3f,%.3f,%.3f,%d,%s,%d,%.4f,%u,%.3f\n", s.x, s.y, s.z, truth_veg,
+                       sim::materialName(t.majority), t.veg, s.p_vegetation, s.count, bd);
+      });
   if (ef) std::fclose(ef);
   if (!save_map.empty() && !map.save(save_map, &err))
     std::fprintf(stderr, "evaluate_map: %s\n", err.c_str());
@@ -734,36 +639,13 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(rstats.classified),
               static_cast<unsigned long long>(rstats.uncovered),
               static_cast<unsigned long long>(rstats.outside_box));
-  std::printf("map_cells: %llu\n", static_cast<unsigned long long>(cells.total()));
-  std::printf("map_precision: %.6f\nmap_recall: %.6f\nmap_accuracy: %.6f\n", cells.precision(),
-              cells.recall(), cells.accuracy());
-  std::printf("map_cells_vegetation: %llu\nmap_cells_street: %llu\n",
-              static_cast<unsigned long long>(cells.tp + cells.fn),
-              static_cast<unsigned long long>(cells.fp + cells.tn));
-  std::printf("map_false_positives: %llu\nmap_false_negatives: %llu\n",
-              static_cast<unsigned long long>(cells.fp), static_cast<unsigned long long>(cells.fn));
-  std::printf("map_no_evidence_share: %.6f\n",
-              surface_seen ? double(surface_no_evidence) / double(surface_seen) : 0.0);
-  std::printf("map_surface_cells_seen: %llu\n", static_cast<unsigned long long>(surface_seen));
-  std::printf("map_pure_cells: %llu\nmap_pure_precision: %.6f\nmap_pure_recall: %.6f\n",
-              static_cast<unsigned long long>(pure_cells.total()), pure_cells.precision(),
-              pure_cells.recall());
-  std::printf("map_tied_cells: %llu\nmap_tied_cells_as_vegetation: %llu\n",
-              static_cast<unsigned long long>(tied_cells),
-              static_cast<unsigned long long>(tied_as_vegetation));
-  std::printf("map_strict_precision: %.6f\nmap_strict_recall: %.6f\n", strict_cells.precision(),
-              strict_cells.recall());
-  std::printf("map_cells_other_material: %llu\nmap_cells_off_ground: %llu\n",
-              static_cast<unsigned long long>(other_cells), static_cast<unsigned long long>(off_ground));
-  std::printf("map_obstacle_cells_with_evidence: %llu\n",
-              static_cast<unsigned long long>(obstacles_with_evidence));
+  std::fputs(score.report().c_str(), stdout);
   std::printf("map_layer_mismatches: %llu\n", static_cast<unsigned long long>(layer_mismatches));
   std::printf("point_count: %llu\n", static_cast<unsigned long long>(points.total()));
   std::printf("point_precision: %.6f\npoint_recall: %.6f\npoint_accuracy: %.6f\n",
               points.precision(), points.recall(), points.accuracy());
   std::printf("point_false_positives: %llu\npoint_false_negatives: %llu\n",
               static_cast<unsigned long long>(points.fp), static_cast<unsigned long long>(points.fn));
-  std::printf("%s", cell_materials.report("map_material_").c_str());
   std::printf("%s", cell_border.report("map_border_").c_str());
   std::printf("%s", point_materials.report("point_material_").c_str());
   std::printf("%s", point_border.report("point_border_").c_str());

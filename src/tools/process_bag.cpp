@@ -32,7 +32,6 @@
 #include <string>
 #include <vector>
 
-#include "map_scoring.hpp"
 #include "tool_args.hpp"
 #include "tool_progress.hpp"
 #include "vegetation_nav/core/evaluation/confusion.hpp"
@@ -40,6 +39,7 @@
 #include "vegetation_nav/core/io/atomic_file.hpp"
 #include "vegetation_nav/core/io/training_set.hpp"
 #include "vegetation_nav/core/map/grid_files.hpp"
+#include "vegetation_nav/core/map/map_score.hpp"
 #include "vegetation_nav/core/map/vegetation_map.hpp"
 #include "vegetation_nav/core/planning/global_planner.hpp"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
@@ -264,7 +264,7 @@ class MapStage {
 
   VegetationMap* map() { return map_.get(); }
   const std::string& frame() const { return frame_; }
-  const tools::SeenColumns& seen() const { return seen_; }
+  const SeenColumns& seen() const { return seen_; }
   const VegetationMapNodeletConfig& config() const { return config_; }
   uint64_t sweepsWithoutPose() const { return sweeps_without_pose_; }
   uint64_t sweepsLatestPose() const { return sweeps_latest_pose_; }
@@ -301,7 +301,7 @@ class MapStage {
   std::string frame_;
   std::unique_ptr<VegetationMap> map_;
   std::deque<Pending> pending_;
-  tools::SeenColumns seen_;
+  SeenColumns seen_;
   uint64_t sweeps_without_pose_ = 0, sweeps_latest_pose_ = 0;
   std::string last_error_;
   double insert_s_ = 0.0, layers_s_ = 0.0;
@@ -704,7 +704,7 @@ int main(int argc, char** argv) {
 
     // --- metrics against the truth raster
     if (world) {
-      const tools::MapScore score = tools::scoreMap(*map, *world, mapping->seen());
+      const MapScore score = scoreMap(*map, *world, mapping->seen());
       const std::string r = "truth_file: " + truth_path + "\n" + score.report();
       fig.add(r);
     }
