@@ -7,14 +7,10 @@
 set -euo pipefail
 bin="$1"
 work="$2"
-rm -rf "$work" && mkdir -p "$work/train" "$work/test"
-# A model from one short drive (truth-labelled points, one SVM grid point), judged on another.
-"$bin/simulate" --scenario campus --seed 4 --duration 25 --output "$work/train" --quiet >/dev/null
-"$bin/process_bag" --bag "$work/train/campus.bag" --mode fixed --scans-per-sweep 75 --no-map \
-  --truth-training-set "$work/train.csv" --quiet >/dev/null
-"$bin/train_remission" --input "$work/train.csv" --output "$work/model" --search-samples 500 \
-  --train-samples 3000 --log2-l -3:-3 --log2-c 3:3 >/dev/null 2>&1
-"$bin/simulate" --scenario campus --seed 1 --duration 30 --output "$work/test" --quiet >/dev/null
+# A model from one short drive, judged on another (test/scripts/campus_fixture.sh).
+# shellcheck source=campus_fixture.sh
+source "$(dirname "${BASH_SOURCE[0]}")/campus_fixture.sh"
+campus_fixture "$bin" "$work" 30
 # The robot starts at about (-71, -48) facing +x and drives 16 m: a goal back on the street.
 rc=0
 out=$("$bin/process_bag" --bag "$work/test/campus.bag" --model "$work/model" --mode fixed \

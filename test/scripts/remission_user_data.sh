@@ -7,11 +7,9 @@
 set -euo pipefail
 bin="$1"
 work="$2"
-rm -rf "$work" && mkdir -p "$work/train" "$work/test"
-"$bin/simulate" --scenario campus --seed 4 --duration 25 --output "$work/train" --quiet >/dev/null
-"$bin/process_bag" --bag "$work/train/campus.bag" --mode fixed --scans-per-sweep 75 --no-map \
-  --truth-training-set "$work/train.csv" --quiet >/dev/null
-"$bin/simulate" --scenario campus --seed 1 --duration 20 --output "$work/test" --quiet >/dev/null
+# shellcheck source=campus_fixture.sh
+source "$(dirname "${BASH_SOURCE[0]}")/campus_fixture.sh"
+campus_fixture "$bin" "$work" 20
 "$bin/process_bag" --bag "$work/test/campus.bag" --mode fixed --scans-per-sweep 75 --no-map \
   --truth-training-set "$work/test.csv" --quiet >/dev/null
 status=0

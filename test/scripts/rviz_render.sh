@@ -7,13 +7,9 @@ set -euo pipefail
 bin="$1"
 work="$2"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-rm -rf "$work" && mkdir -p "$work/train" "$work/test"
-"$bin/simulate" --scenario campus --seed 4 --duration 25 --output "$work/train" --quiet >/dev/null
-"$bin/process_bag" --bag "$work/train/campus.bag" --mode fixed --scans-per-sweep 75 --no-map \
-  --truth-training-set "$work/train.csv" --quiet >/dev/null
-"$bin/train_remission" --input "$work/train.csv" --output "$work/model" --search-samples 500 \
-  --train-samples 3000 --log2-l -3:-3 --log2-c 3:3 >/dev/null 2>&1
-"$bin/simulate" --scenario campus --seed 1 --duration 40 --output "$work/test" --quiet >/dev/null
+# shellcheck source=campus_fixture.sh
+source "$root/test/scripts/campus_fixture.sh"
+campus_fixture "$bin" "$work" 40
 "$bin/process_bag" --bag "$work/test/campus.bag" --model "$work/model" --mode fixed \
   --scans-per-sweep 75 --output "$work/classified.bag" --out-dir "$work/map" --quiet >/dev/null
 [ -s "$work/map/map.bag" ] || { echo "FAIL: process_bag wrote no map.bag"; exit 1; }
