@@ -22,6 +22,7 @@
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
 #include "vegetation_nav/ros/reconfigure.hpp"
+#include "vegetation_nav/ros/seq_gap_counter.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 
 namespace vegetation_nav {
@@ -108,12 +109,14 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
       sub_ = getNodeHandle().subscribe("sweep", 2, &RemissionClassifierNodelet::callback, this);
     } else if (!want && sub_) {
       sub_.shutdown();
+      missed_.restart();
     }
   }
 
   void callback(const sensor_msgs::PointCloud2ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++received_;
+    missed_.add(msg->header.seq);
     std::string why;
     if (!fromMsg(*msg, &sweep_, &why)) {
       ++rejected_;
@@ -130,7 +133,7 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
                             why.c_str());
       return;
     }
-    ++published_;
+    out->header.seq = uint32_t(++published_);  // the map counts gaps in its own input
     pub_.publish(sensor_msgs::PointCloud2ConstPtr(std::move(out)));  // never touched again
   }
 
@@ -151,6 +154,7 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
     stat.add("max_range", classifier_->config().max_range);
     stat.add("reconfigure_refused", reconfigure_.refused());
     stat.add("sweeps_received", received_);
+    stat.add("sweeps_missed", missed_.missed());
     stat.add("sweeps_rejected", rejected_);
     stat.add("sweeps_published", published_);
     stat.add("points", stats_.points);
@@ -174,6 +178,7 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
   Sweep sweep_;
   std::vector<float> p_;
   RemissionStats stats_;
+  SeqGapCounter missed_;  ///< sweeps lost before the callback (a full queue)
   uint64_t received_ = 0, rejected_ = 0, published_ = 0, last_rejected_ = 0;
 };
 

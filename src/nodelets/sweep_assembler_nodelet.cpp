@@ -121,6 +121,7 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
     }
     const uint64_t address = reinterpret_cast<uintptr_t>(cloud.get());
     last_sweep_points_ = sweep.points.size();
+    cloud->header.seq = ++sweep_seq_;  // consumers in this manager count gaps (SeqGapCounter)
     // Handed over: from here on the message belongs to the subscribers (zero copy).
     sweep_pub_.publish(sensor_msgs::PointCloud2ConstPtr(std::move(cloud)));
     if (config_.debug_publish_ptr) {
@@ -168,6 +169,7 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
   ros::Timer diag_timer_;
   ros::WallTimer drain_timer_;
   uint64_t last_problems_ = 0, last_sweep_points_ = 0;
+  uint32_t sweep_seq_ = 0;
 };
 
 }  // namespace vegetation_nav

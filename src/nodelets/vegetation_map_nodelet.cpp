@@ -24,6 +24,7 @@
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
 #include "vegetation_nav/ros/reconfigure.hpp"
+#include "vegetation_nav/ros/seq_gap_counter.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 #include "vegetation_nav/ros/tf_wait_queue.hpp"
 
@@ -98,6 +99,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
 
   void callback(const CloudPtr& msg) {
     std::lock_guard<std::mutex> lock(queue_mutex_);
+    missed_.add(msg->header.seq);
     if (queue_->push(msg, msg->header.frame_id, msg->header.stamp) ==
         TfWaitQueue<CloudPtr>::Push::TimeJump) {
       NODELET_WARN("VegetationMap: time went backwards (bag loop?): tf buffer cleared, map kept");
@@ -208,6 +210,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   bool changed_ = true;
   std::atomic<uint64_t> clouds_rejected_{0};
+  SeqGapCounter missed_;  ///< classified clouds lost before the callback (a full queue)
   ReconfigureServer<VegetationMapReconfigureConfig, VegetationMapNodeletConfig> reconfigure_;
 };
 
@@ -230,6 +233,7 @@ void VegetationMapNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper&
   }
   addMapDiagnostics(s, nodes, q, clouds_rejected_.load(), saver_->status(), config_.map_file,
                     ros::WallTime::now().toSec(), &stat);
+  stat.add("sweeps_missed", missed_.missed());
 }
 
 }  // namespace vegetation_nav

@@ -23,6 +23,7 @@
 #include "vegetation_nav/ros/labeller_diagnostics.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
+#include "vegetation_nav/ros/seq_gap_counter.hpp"
 #include "vegetation_nav/ros/tf_wait_queue.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 
@@ -93,6 +94,7 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
   void onImu(const sensor_msgs::Imu::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!pipeline_) return;
+    imu_missed_.add(m->header.seq);
     pipeline_->addImu(fromMsg(*m), sink());
     publishBatch(m->header.stamp);
   }
@@ -100,6 +102,7 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
   void onOdom(const nav_msgs::Odometry::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!pipeline_) return;
+    odom_missed_.add(m->header.seq);
     odom_frame_ = m->header.frame_id;
     pipeline_->addOdom(m->header.stamp.toSec(), fromMsg(m->pose.pose), m->twist.twist.linear.x,
                        m->twist.twist.angular.z, sink());
@@ -109,6 +112,7 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
   void onSweep(const sensor_msgs::PointCloud2::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!pipeline_) return;
+    sweeps_missed_.add(m->header.seq);
     Sweep sweep;
     std::string why;
     if (!fromMsg(*m, &sweep, &why)) {
@@ -173,6 +177,9 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
     else
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "ok");
     addLabellerDiagnostics(*pipeline_, &stat);
+    stat.add("imu_missed", imu_missed_.missed());  // lost before the callbacks (full queues)
+    stat.add("odom_missed", odom_missed_.missed());
+    stat.add("sweeps_missed", sweeps_missed_.missed());
     stat.add("bad_sweeps", bad_sweeps_);
     stat.add("sweep_frame_mismatch", frame_mismatch_);
     stat.add("training_set_samples", samples_.size());
@@ -192,6 +199,7 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
   std::size_t max_samples_ = 2000000;
   std::vector<TrainingSample> batch_, samples_;
   bool dirty_ = false;
+  SeqGapCounter imu_missed_, odom_missed_, sweeps_missed_;
   std::uint64_t bad_sweeps_ = 0, frame_mismatch_ = 0, samples_over_limit_ = 0, csv_writes_ = 0,
                 csv_failures_ = 0;
 };

@@ -7,6 +7,7 @@ void addScanDiagnostics(const TfScanFrontEnd& f, diagnostic_updater::DiagnosticS
   const TfWaitQueueStats& q = f.queueStats();
   const ScanFrontEndStats& fe = f.stats();
   stat->add("scans_in", q.pushed);
+  stat->add("scans_missed", f.scansMissed());
   stat->add("scans_received", fe.scans);
   stat->add("scans_accepted", s.scans_accepted);
   stat->add("scans_waiting_for_tf", f.waiting());
@@ -42,7 +43,7 @@ uint64_t scanProblems(const TfScanFrontEnd& f) {
   const SweepAssemblerStats& s = f.assemblerStats();
   return s.scans_size_mismatch + s.scans_no_intensities + s.scans_empty + s.scans_bad_increment + s.scans_bad_pose +
          s.scans_duplicate_stamp + f.queueStats().dropped() + f.lookupFailures() +
-         f.stats().scans_no_tilt;
+         f.stats().scans_no_tilt + f.scansMissed();
 }
 
 std::string scanProblemReport(const SweepAssemblerStats& a, const SweepAssemblerStats& b) {

@@ -121,7 +121,7 @@ struct SimLiveNode::Sink : sim::SimSink {
 
   double t0_;
   bool truth_scans_;
-  uint64_t scans = 0;
+  std::atomic<uint64_t> scans{0};  ///< read by scansPublished() from other threads
   ros::Publisher scan_, joint_, imu_, odom_, tf_, tf_static_, material_, incidence_, pose_, terrain_;
 };
 
@@ -129,6 +129,8 @@ SimLiveNode::SimLiveNode(const SimLiveConfig& config, const ros::NodeHandle& nh)
     : config_(config), nh_(nh) {}
 
 SimLiveNode::~SimLiveNode() = default;
+
+uint64_t SimLiveNode::scansPublished() const { return sink_ ? sink_->scans.load() : 0; }
 
 bool SimLiveNode::init(std::string* err) {
   if (!config_.validate(err)) return false;
@@ -207,7 +209,7 @@ bool SimLiveNode::run(std::string* err) {
       const sim::LiveState s = live_->truth();
       ROS_INFO("sim_live: sim %.0f s (%.1fx real time), robot at (%.2f, %.2f), %lu commands, %lu scans, "
                "%lu command timeouts", t, wall > 0 ? (t - t_begin) / wall : 0.0, s.x, s.y,
-               static_cast<unsigned long>(commands_), static_cast<unsigned long>(sink_->scans),
+               static_cast<unsigned long>(commands_), static_cast<unsigned long>(sink_->scans.load()),
                static_cast<unsigned long>(timeouts_));
     }
   }

@@ -30,6 +30,7 @@ TfScanFrontEnd::TfScanFrontEnd(const ScanFrontEndConfig& config, const tf2::Buff
 
 bool TfScanFrontEnd::addScan(const sensor_msgs::LaserScanConstPtr& msg, const SweepOut& out) {
   using Push = TfWaitQueue<sensor_msgs::LaserScanConstPtr>::Push;
+  missed_.add(msg->header.seq);
   const Push p = queue_.push(msg, msg->header.frame_id, msg->header.stamp, lineEnd(*msg));
   if (p == Push::TimeJump) {
     // Nothing is released before the caller cleared its tf buffer: old tf would still
@@ -67,6 +68,7 @@ void TfScanFrontEnd::finish(const SweepOut& out) {
 
 void TfScanFrontEnd::reset() {
   queue_.reset();
+  missed_.restart();
   front_.reset();
 }
 

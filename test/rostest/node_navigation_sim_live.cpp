@@ -11,12 +11,10 @@
 // follower_sim_live.test covers sim_live's streams and the follower alone.
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
-#include <limits.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/NodeletLoad.h>
 #include <ros/ros.h>
 #include <std_msgs/String.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -28,6 +26,7 @@
 
 #include "vegetation_nav/core/evaluation/driven_path.hpp"
 #include "vegetation_nav/core/sim/scenarios.hpp"
+#include "rostest_fixture.hpp"
 
 using namespace vegetation_nav;
 
@@ -56,13 +55,6 @@ bool waitFor(const std::function<bool()>& done, double timeout) {
   return false;
 }
 
-int run(const std::string& cmd) {
-  const std::string full = cmd + " > " + g_tmp + "/log.txt 2>&1";
-  const int rc = std::system(full.c_str());
-  if (rc != 0) ADD_FAILURE() << "command failed (" << rc << "): " << cmd << " (log " << g_tmp << "/log.txt)";
-  return rc;
-}
-
 bool contains(const std::vector<std::string>& v, const std::string& s) {
   for (const auto& x : v)
     if (x == s) return true;
@@ -71,14 +63,9 @@ bool contains(const std::vector<std::string>& v, const std::string& s) {
 }  // namespace
 
 TEST(NavigationSimLive, ReachesTheGoalInClosedLoopWithNoPriorMap) {
-  char exe[PATH_MAX] = {0};
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  ASSERT_GT(n, 0);
-  g_bin = std::string(exe, size_t(n));
-  g_bin = g_bin.substr(0, g_bin.rfind('/'));
-  char tmpl[] = "/tmp/vegnav_navigation_XXXXXX";
-  ASSERT_NE(::mkdtemp(tmpl), nullptr);
-  g_tmp = tmpl;
+  g_bin = rostest_fixture::toolDir();
+  g_tmp = rostest_fixture::makeTempDir("vegnav_navigation_");
+  ASSERT_FALSE(g_tmp.empty());
 
   ros::NodeHandle nh, pnh("~");
   int seed = 2;
@@ -101,11 +88,7 @@ TEST(NavigationSimLive, ReachesTheGoalInClosedLoopWithNoPriorMap) {
       {Eigen::Vector2d(sc.path.front().x, sc.path.front().y), Eigen::Vector2d(goal->x, goal->y)}, sc.world);
 
   // --- fixture: a remission model of the same platform on another world ---
-  ASSERT_EQ(run(g_bin + "/simulate --scenario campus --seed 11 --duration 40 --quiet --output " + g_tmp + "/campus"), 0);
-  ASSERT_EQ(run(g_bin + "/process_bag --quiet --mode fixed --bag " + g_tmp +
-                "/campus/campus.bag --truth-training-set " + g_tmp + "/train.csv"), 0);
-  ASSERT_EQ(run(g_bin + "/train_remission --input " + g_tmp + "/train.csv --output " + g_tmp +
-                "/model --search-samples 500 --train-samples 3000 --log2-l -5:-5 --log2-c 1:1"), 0);
+  ASSERT_TRUE(rostest_fixture::trainRemissionModel(g_bin, g_tmp, "campus", "campus", 11, 40, "--mode fixed", "model"));
 
   std::vector<ros::Subscriber> subs;
   subs.push_back(subscribe<geometry_msgs::PoseStamped>(nh, "/truth/pose", 100, [](const geometry_msgs::PoseStampedConstPtr& m) {

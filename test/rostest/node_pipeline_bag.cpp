@@ -14,10 +14,8 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
-#include <limits.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/NodeletLoad.h>
-#include <ros/master.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -26,7 +24,6 @@
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -39,6 +36,7 @@
 #include "vegetation_nav/core/sim/material.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
+#include "rostest_fixture.hpp"
 
 using namespace vegetation_nav;
 
@@ -50,21 +48,7 @@ std::string g_bin, g_tmp;
 bool g_standalone = false;  // ~fixture_dir given: pipeline.launch standalone:=true
 size_t g_vegetation_grids = 0;
 
-int run(const std::string& cmd) {
-  const std::string full = cmd + " > " + g_tmp + "/log.txt 2>&1";
-  const int rc = std::system(full.c_str());
-  if (rc != 0) {
-    std::string log;
-    if (FILE* f = std::fopen((g_tmp + "/log.txt").c_str(), "r")) {
-      char buf[4096];
-      size_t n;
-      while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) log.append(buf, n);
-      std::fclose(f);
-    }
-    ADD_FAILURE() << "command failed (" << rc << "): " << cmd << "\n" << log;
-  }
-  return rc;
-}
+int run(const std::string& cmd) { return rostest_fixture::run(cmd, g_tmp); }
 
 // The newest diagnostics key/values of each status whose name mentions the assembler.
 std::map<std::string, std::string> g_assembler_diag;
@@ -88,19 +72,7 @@ void onClassified(const sensor_msgs::PointCloud2::ConstPtr& m) {
   g_classified.push_back(m);
 }
 
-// Whether `node` subscribes to `topic`, by the master's system state.
-bool subscribes(const std::string& topic, const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  if (!ros::master::execute("getSystemState", args, result, payload, true)) return false;
-  XmlRpc::XmlRpcValue& subs = payload[1];
-  for (int i = 0; i < subs.size(); ++i) {
-    if (std::string(subs[i][0]) != topic) continue;
-    for (int j = 0; j < subs[i][1].size(); ++j)
-      if (std::string(subs[i][1][j]) == node) return true;
-  }
-  return false;
-}
+using rostest_fixture::subscribes;
 
 struct TruthScan {
   std::vector<uint8_t> material;
@@ -110,19 +82,14 @@ struct TruthScan {
 class PipelineBag : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
-    char exe[PATH_MAX] = {0};
-    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-    ASSERT_GT(n, 0);
-    g_bin = std::string(exe, size_t(n));
-    g_bin = g_bin.substr(0, g_bin.rfind('/'));
+    g_bin = rostest_fixture::toolDir();
     if (ros::param::get("~fixture_dir", g_tmp)) {
       g_standalone = true;
       ASSERT_EQ(std::system(("mkdir -p " + g_tmp).c_str()), 0);
       return;
     }
-    char tmpl[] = "/tmp/vegnav_pipeline_XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    g_tmp = tmpl;
+    g_tmp = rostest_fixture::makeTempDir("vegnav_pipeline_");
+    ASSERT_FALSE(g_tmp.empty());
   }
   static void TearDownTestCase() {
     if (!g_tmp.empty() && std::getenv("VEGNAV_KEEP_TEST_DIR") == nullptr)
@@ -132,17 +99,9 @@ class PipelineBag : public ::testing::Test {
 
 TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   // --- fixture: bags and a model ---
-  ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 11 --duration 30 --quiet --output " +
-                g_tmp + "/train"),
-            0);
+  ASSERT_TRUE(rostest_fixture::trainRemissionModel(g_bin, g_tmp, "train", "training", 11, 30, "", "model"));
   ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 12 --duration 30 --quiet --output " +
                 g_tmp + "/test"),
-            0);
-  ASSERT_EQ(run(g_bin + "/process_bag --quiet --bag " + g_tmp +
-                "/train/training.bag --truth-training-set " + g_tmp + "/train.csv"),
-            0);
-  ASSERT_EQ(run(g_bin + "/train_remission --input " + g_tmp + "/train.csv --output " + g_tmp +
-                "/model --search-samples 500 --train-samples 3000 --log2-l -5:-5 --log2-c 1:1"),
             0);
 
   ros::NodeHandle nh;

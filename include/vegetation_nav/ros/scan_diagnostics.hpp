@@ -12,7 +12,7 @@ namespace vegetation_nav {
 /// Adds every counter of the front end (queue, tf, assembler, normals) to `stat`.
 void addScanDiagnostics(const TfScanFrontEnd& front, diagnostic_updater::DiagnosticStatusWrapper* stat);
 
-/// Total of the problems that make the status WARN (bad scans, tf drops).
+/// Total of the problems that make the status WARN (bad scans, tf drops, scans missed).
 uint64_t scanProblems(const TfScanFrontEnd& front);
 
 /// One human-readable line per kind of problem that grew from `before` to `after` (for a

@@ -58,6 +58,8 @@ class SimLiveNode {
   /// Runs until ros::ok() is false or duration_s is reached; false + *err on a simulator error.
   bool run(std::string* err);
   const sim::LiveSimulator& simulator() const { return *live_; }
+  /// Scans published so far (any thread): what a load test holds the pipeline's counts against.
+  uint64_t scansPublished() const;
 
  private:
   struct Sink;

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "vegetation_nav/core/sweep/scan_front_end.hpp"
+#include "vegetation_nav/ros/seq_gap_counter.hpp"
 #include "vegetation_nav/ros/tf_wait_queue.hpp"
 
 namespace vegetation_nav {
@@ -43,6 +44,9 @@ class TfScanFrontEnd {
   const TfWaitQueueStats& queueStats() const { return queue_.stats(); }
   /// Lookups that failed although canTransform said yes (counted, the scan dropped).
   uint64_t lookupFailures() const { return lookup_failures_; }
+  /// Scans that never reached addScan (gaps in header.seq: a full subscriber queue, the
+  /// network, the driver; a bag's recorded losses).
+  uint64_t scansMissed() const { return missed_.missed(); }
   /// The last tf problem (for a throttled warning).
   const std::string& lastError() const;
   /// Number of scans waiting for tf.
@@ -62,6 +66,7 @@ class TfScanFrontEnd {
   PosedScan line_;
   uint64_t lookup_failures_ = 0;
   std::string lookup_error_;
+  SeqGapCounter missed_;
 };
 
 }  // namespace vegetation_nav
