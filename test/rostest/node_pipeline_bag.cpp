@@ -1,6 +1,8 @@
 // Test node of pipeline_bag.test: the whole front end on a simulated bag.
 // Fixture (in a temp dir, with the package's own tools next to this executable): simulate a
-// nodding Pioneer on the training scenario (seed 11 to train, seed 12 to test, 30 s each),
+// nodding Pioneer on the training scenario (seed 11, 30 s) to train and on the test scenario
+// (paper Fig. 5b, a tiled footpath through lawns: seed 12, 30 s) to test (a 30 s training-scenario
+// bag shows the map barely a lawn cell: the street's lawn lies at the classifier's 5 m range),
 // a truth-labelled training set from seed 11 (process_bag --truth-training-set), a small
 // remission model (train_remission, one grid point). Then the RemissionClassifier nodelet is
 // loaded into the pipeline's manager, the seed-12 bag is played here (/clock, /tf,
@@ -11,11 +13,19 @@
 // stages' launch_prefix waits for (no manager to load into); the map must publish too. Both
 // modes check dynamic_reconfigure on the running classifier (and map): a good value is applied,
 // an out-of-bounds or invalid one refused with the old value kept.
+// End to end (issue #14; both .test files also start the VegetationMap and the GlobalPlanner):
+// the map's last vegetation grid scored against the simulator's truth raster (precision and
+// recall, vegetation positive), compared to the map process_bag builds offline from the same bag
+// and model (both modes are held to that one reference, so they give the same map), the rate of
+// every output topic during the playback, and a planner goal on a known street cell near the
+// robot's start whose path must reach it without touching truth grass.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <limits.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <nodelet/NodeletLoad.h>
 #include <ros/master.h>
 #include <ros/ros.h>
@@ -25,18 +35,26 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
+#include <tf2/buffer_core.h>
+#include <tf2/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <boost/make_shared.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/core/map/grid_files.hpp"
 #include "vegetation_nav/core/sim/material.hpp"
+#include "vegetation_nav/core/sim/world.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 
@@ -49,6 +67,44 @@ std::vector<sensor_msgs::PointCloud2::ConstPtr> g_sweeps, g_classified;
 std::string g_bin, g_tmp;
 bool g_standalone = false;  // ~fixture_dir given: pipeline.launch standalone:=true
 size_t g_vegetation_grids = 0;
+
+// --- end-to-end checks (issue #14), filled during the playback of the first test ---
+// Wall arrival times [s] of every message, by topic (diagnostics: by stage, one per status).
+std::map<std::string, std::vector<double>> g_arrivals;
+nav_msgs::OccupancyGrid::ConstPtr g_last_vegetation, g_last_cost;
+std::vector<ros::Subscriber> g_e2e_subs;  // kept past the first test: the map may still publish
+double g_play_wall0 = 0, g_play_wall1 = 0;  // wall seconds of the first and last played message
+ros::Time g_bag_begin, g_bag_end;
+int g_reversals = -1;
+// The bag's tf (robot start and end pose in the map frame, for the planner's goal).
+tf2::BufferCore g_bag_tf(ros::Duration(120.0));
+// The planner's answers.
+std::vector<nav_msgs::Path::ConstPtr> g_paths;
+std::vector<std::string> g_planner_status;
+
+/// The bag played through the pipeline (simulate writes DIR/<scenario>.bag).
+std::string testBag() { return g_tmp + "/test/test.bag"; }
+
+double wallNow() { return ros::WallTime::now().toSec(); }
+void arrived(const std::string& topic) { g_arrivals[topic].push_back(wallNow()); }  // g_mutex held
+
+void onCost(const nav_msgs::OccupancyGrid::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_last_cost = m;
+  arrived("cost");
+}
+void onPath(const nav_msgs::Path::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_paths.push_back(m);
+  arrived("path");
+}
+void onPlannerStatus(const std_msgs::String::ConstPtr& m) {
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_planner_status.push_back(m->data);
+}
+void addBagTf(const tf2_msgs::TFMessage& m, bool is_static) {
+  for (const auto& t : m.transforms) g_bag_tf.setTransform(t, "bag", is_static);
+}
 
 int run(const std::string& cmd) {
   const std::string full = cmd + " > " + g_tmp + "/log.txt 2>&1";
@@ -73,19 +129,27 @@ void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
   for (const auto& st : m->status)
     if (st.name.find("sweep_assembler") != std::string::npos)
       for (const auto& kv : st.values) g_assembler_diag[kv.key] = kv.value;
+  arrived("diagnostics");
+  for (const char* stage : {"sweep_assembler", "remission_classifier", "vegetation_map", "global_planner"})
+    for (const auto& st : m->status)
+      if (st.name.find(stage) != std::string::npos) arrived(std::string("diagnostics_") + stage);
 }
 
 void onSweep(const sensor_msgs::PointCloud2::ConstPtr& m) {
   std::lock_guard<std::mutex> l(g_mutex);
   g_sweeps.push_back(m);
+  arrived("sweep");
 }
-void onVegetation(const nav_msgs::OccupancyGrid::ConstPtr&) {
+void onVegetation(const nav_msgs::OccupancyGrid::ConstPtr& m) {
   std::lock_guard<std::mutex> l(g_mutex);
   ++g_vegetation_grids;
+  g_last_vegetation = m;
+  arrived("vegetation");
 }
 void onClassified(const sensor_msgs::PointCloud2::ConstPtr& m) {
   std::lock_guard<std::mutex> l(g_mutex);
   g_classified.push_back(m);
+  arrived("classified");
 }
 
 // Whether `node` subscribes to `topic`, by the master's system state.
@@ -125,6 +189,7 @@ class PipelineBag : public ::testing::Test {
     g_tmp = tmpl;
   }
   static void TearDownTestCase() {
+    g_e2e_subs.clear();
     if (!g_tmp.empty() && std::getenv("VEGNAV_KEEP_TEST_DIR") == nullptr)
       (void)std::system(("rm -rf " + g_tmp).c_str());
   }
@@ -135,7 +200,7 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 11 --duration 30 --quiet --output " +
                 g_tmp + "/train"),
             0);
-  ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 12 --duration 30 --quiet --output " +
+  ASSERT_EQ(run(g_bin + "/simulate --scenario test --seed 12 --duration 30 --quiet --output " +
                 g_tmp + "/test"),
             0);
   ASSERT_EQ(run(g_bin + "/process_bag --quiet --bag " + g_tmp +
@@ -152,7 +217,8 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
     ASSERT_NE(ready, nullptr);
     std::fclose(ready);
   }
-  ros::Subscriber s4 = nh.subscribe("/vegetation", 5, onVegetation);
+  g_e2e_subs.push_back(nh.subscribe("/vegetation", 5, onVegetation));
+  g_e2e_subs.push_back(nh.subscribe("/cost", 5, onCost));
   // --- load the classifier into the pipeline's manager (the model exists only now) ---
   if (!g_standalone) {
     nh.setParam("/remission_classifier/model", g_tmp + "/model");
@@ -192,7 +258,7 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
 
   // --- play the test bag (rate 3), keeping the truth and the tilt here ---
   rosbag::Bag bag;
-  bag.open(g_tmp + "/test/training.bag", rosbag::bagmode::Read);
+  bag.open(testBag(), rosbag::bagmode::Read);
   rosbag::View view(bag);
   std::map<uint64_t, TruthScan> truth;
   std::vector<uint64_t> scan_stamps;
@@ -200,6 +266,9 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   const double rate = 3.0;
   const ros::Time bag0 = view.getBeginTime();
   const ros::WallTime wall0 = ros::WallTime::now();
+  g_bag_begin = bag0;
+  g_bag_end = view.getEndTime();
+  g_play_wall0 = wall0.toSec();
   for (const rosbag::MessageInstance& mi : view) {
     const ros::WallTime due = wall0 + ros::WallDuration((mi.getTime() - bag0).toSec() / rate);
     const ros::WallDuration wait = due - ros::WallTime::now();
@@ -209,9 +278,15 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
     clock.publish(c);
     const std::string& t = mi.getTopic();
     if (t == "/tf") {
-      if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) tf.publish(m);
+      if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) {
+        addBagTf(*m, false);
+        tf.publish(m);
+      }
     } else if (t == "/tf_static") {
-      if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) tf_static.publish(m);
+      if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) {
+        addBagTf(*m, true);
+        tf_static.publish(m);
+      }
     } else if (t == "/scan") {
       if (auto m = mi.instantiate<sensor_msgs::LaserScan>()) {
         scan.publish(m);
@@ -229,6 +304,7 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
           if (m->name[k] == "tilt_joint") tilts.push_back(m->position[k]);
     }
   }
+  g_play_wall1 = wallNow();
   ros::WallDuration(2.0).sleep();
   std::lock_guard<std::mutex> l(g_mutex);
 
@@ -250,6 +326,7 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
         ++reversals, dir = 1, extreme = a;
     }
   }
+  g_reversals = reversals;
   ASSERT_GE(reversals, 5) << "the bag does not nod";
   EXPECT_GE(int(g_sweeps.size()), reversals - 2);
   EXPECT_LE(int(g_sweeps.size()), reversals + 2);
@@ -366,6 +443,343 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   if (g_standalone) {
     EXPECT_GT(g_vegetation_grids, 0u) << "the VegetationMap published no grid";
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// End-to-end checks (issue #14) on what the first test played. They need its playback: with it
+// failed early they fail too rather than pass on nothing.
+
+/// Waits (spinning elsewhere) until `done()` holds under g_mutex, up to `timeout` wall seconds.
+bool waitUntil(const std::function<bool()>& done, double timeout) {
+  const double end = wallNow() + timeout;
+  while (ros::ok() && wallNow() < end) {
+    {
+      std::lock_guard<std::mutex> l(g_mutex);
+      if (done()) return true;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  return false;
+}
+
+/// The map's final grids: the last ones published once no sweep is left to insert (a grid
+/// follows the last sweep within a publish period, so the grids must have settled for ~2).
+void waitForFinalGrids() {
+  double publish_period = 1.0;
+  ros::param::get("/vegetation_map/publish_period_s", publish_period);
+  double last = -1;
+  for (int i = 0; i < 100; ++i) {
+    {
+      std::lock_guard<std::mutex> l(g_mutex);
+      const auto& v = g_arrivals["vegetation"];
+      const auto& c = g_arrivals["classified"];
+      last = v.empty() ? -1 : v.back();
+      if (!v.empty() && !c.empty() && v.back() > c.back() && wallNow() - last > 2 * publish_period) return;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+}
+
+bool loadTruth(sim::World* world) {
+  std::string err;
+  const bool ok = world->readTruth(g_tmp + "/test/test_truth.grid", &err);
+  EXPECT_TRUE(ok) << "truth raster: " << err;
+  return ok;
+}
+
+/// Cell (ix, iy) of an OccupancyGrid (axis-aligned, as the map publishes it): its centre.
+void cellCentre(const nav_msgs::OccupancyGrid& g, int ix, int iy, double* x, double* y) {
+  *x = g.info.origin.position.x + (ix + 0.5) * g.info.resolution;
+  *y = g.info.origin.position.y + (iy + 0.5) * g.info.resolution;
+}
+
+/// Whether (x, y) is on truth vegetation farther than `tolerance` from anything else.
+bool onGrass(const sim::World& w, double x, double y, double tolerance) {
+  if (!isVegetation(w.materialAt(x, y))) return false;
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * M_PI / 8;
+    for (double r : {0.5 * tolerance, tolerance})
+      if (!isVegetation(w.materialAt(x + r * std::cos(a), y + r * std::sin(a)))) return false;
+  }
+  return true;
+}
+
+TEST_F(PipelineBag, MapPrecisionAndRecallAgainstTruth) {
+  ASSERT_GE(g_reversals, 0) << "the bag was not played";
+  waitForFinalGrids();
+  nav_msgs::OccupancyGrid::ConstPtr grid;
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    grid = g_last_vegetation;
+  }
+  ASSERT_TRUE(grid) << "the VegetationMap published no vegetation grid";
+  sim::World world;
+  ASSERT_TRUE(loadTruth(&world));
+  // Cells with P(v) known (50 = the prior, no evidence), their truth the raster's material at
+  // the cell centre; vegetation is the positive class, other materials are not judged. Nor is a
+  // centre on a grass-grown tile joint (a line a raster cell wide in a tiled, i.e. street, map
+  // cell): reported, and the scores with those cells as vegetation too.
+  size_t tp = 0, fp = 0, fn = 0, tn = 0, other = 0, no_evidence = 0, joint = 0, joint_pred = 0;
+  const int w = int(grid->info.width), h = int(grid->info.height);
+  for (int iy = 0; iy < h; ++iy)
+    for (int ix = 0; ix < w; ++ix) {
+      const int8_t v = grid->data[size_t(iy) * w + ix];
+      if (v < 0) continue;
+      if (v == 50) {
+        ++no_evidence;
+        continue;
+      }
+      double x, y;
+      cellCentre(*grid, ix, iy, &x, &y);
+      const Material m = world.materialAt(x, y);
+      const bool truth = isVegetation(m), pred = v > 50;
+      if (m == Material::TileJointGrass) {
+        ++joint;
+        joint_pred += pred;
+        continue;
+      }
+      if (!truth && !isStreet(m)) {
+        ++other;
+        continue;
+      }
+      if (truth) (pred ? tp : fn) += 1;
+      else (pred ? fp : tn) += 1;
+    }
+  const double precision = tp + fp ? double(tp) / (tp + fp) : 0.0;
+  const double recall = tp + fn ? double(tp) / (tp + fn) : 0.0;
+  const size_t jtp = tp + joint_pred, jfn = fn + joint - joint_pred;
+  std::printf("e2e_map_cells: %zu\ne2e_map_vegetation_cells: %zu\ne2e_map_street_cells: %zu\n"
+              "e2e_map_cells_no_evidence: %zu\ne2e_map_cells_other_material: %zu\n"
+              "e2e_map_cells_tile_joint: %zu\ne2e_map_cells_tile_joint_as_vegetation: %zu\n"
+              "e2e_map_precision_joints_as_vegetation: %.4f\ne2e_map_recall_joints_as_vegetation: %.4f\n"
+              "e2e_map_precision: %.4f\ne2e_map_recall: %.4f\n",
+              tp + fp + fn + tn, tp + fn, fp + tn, no_evidence, other, joint, joint_pred,
+              jtp + fp ? double(jtp) / (jtp + fp) : 0.0, jtp + jfn ? double(jtp) / (jtp + jfn) : 0.0,
+              precision, recall);
+  EXPECT_GT(tp + fn, 200u) << "the bag must show the map some lawn";
+  EXPECT_GT(fp + tn, 1000u) << "the bag must show the map the street";
+  EXPECT_GE(precision, 0.9);
+  EXPECT_GE(recall, 0.9);
+}
+
+TEST_F(PipelineBag, MapMatchesTheOfflineMapOfTheSameBag) {
+  ASSERT_GE(g_reversals, 0) << "the bag was not played";
+  // The same bag and model through the same core classes, without ROS (process_bag). Both
+  // modes are compared to it, so manager and standalone mode give the same map.
+  ASSERT_EQ(run(g_bin + "/process_bag --quiet --bag " + testBag() + " --model " + g_tmp +
+                "/model --mode nodding --out-dir " + g_tmp + "/offline"),
+            0);
+  Grid2D<int8_t> offline;
+  std::string err;
+  ASSERT_TRUE(readMapServerGrid(g_tmp + "/offline/vegetation.yaml", &offline, &err)) << err;
+  waitForFinalGrids();
+  nav_msgs::OccupancyGrid::ConstPtr grid;
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    grid = g_last_vegetation;
+  }
+  ASSERT_TRUE(grid) << "the VegetationMap published no vegetation grid";
+  // Class of a known cell: street (< 50), no evidence (50), vegetation (> 50).
+  auto cls = [](int8_t v) { return v < 50 ? 0 : v == 50 ? 1 : 2; };
+  size_t online_known = 0, offline_known = 0, both = 0, agree = 0;
+  for (int8_t v : offline.data()) offline_known += v >= 0;
+  const int w = int(grid->info.width), h = int(grid->info.height);
+  for (int iy = 0; iy < h; ++iy)
+    for (int ix = 0; ix < w; ++ix) {
+      const int8_t v = grid->data[size_t(iy) * w + ix];
+      if (v < 0) continue;
+      ++online_known;
+      double x, y;
+      cellCentre(*grid, ix, iy, &x, &y);
+      int ox, oy;
+      if (!offline.cellOf(x, y, &ox, &oy) || offline.at(ox, oy) < 0) continue;
+      ++both;
+      agree += cls(v) == cls(offline.at(ox, oy));
+    }
+  const double agreement = both ? double(agree) / both : 0.0;
+  const double count_ratio = offline_known ? double(online_known) / offline_known : 0.0;
+  std::printf("e2e_map_known_cells: %zu\ne2e_map_known_cells_offline: %zu\ne2e_map_cells_both_know: %zu\n"
+              "e2e_map_known_cells_ratio: %.4f\ne2e_map_agreement_offline: %.4f\n",
+              online_known, offline_known, both, count_ratio, agreement);
+  // process_bag's own score of its map (the truth raster lies beside the bag), for comparison.
+  if (FILE* f = std::fopen((g_tmp + "/log.txt").c_str(), "r")) {
+    char line[512];
+    while (std::fgets(line, sizeof line, f))
+      if (!std::strncmp(line, "map_precision: ", 15) || !std::strncmp(line, "map_recall: ", 12))
+        std::printf("e2e_offline_%s", line);
+    std::fclose(f);
+  }
+  ASSERT_GT(offline_known, 1000u);
+  EXPECT_GE(agreement, 0.97);
+  EXPECT_GE(count_ratio, 0.9);
+  EXPECT_LE(count_ratio, 1.1);
+}
+
+TEST_F(PipelineBag, EveryTopicIsPublishedAtASaneRate) {
+  ASSERT_GE(g_reversals, 0) << "the bag was not played";
+  waitForFinalGrids();
+  std::lock_guard<std::mutex> l(g_mutex);
+  const double sim_s = (g_bag_end - g_bag_begin).toSec();
+  const double wall0 = g_play_wall0, wall1 = g_play_wall1 + 2.0;  // the stages' last sweep
+  ASSERT_GT(sim_s, 10.0);
+  // Messages during the playback, per second of bag (= robot) time.
+  auto during = [&](const std::string& topic) {
+    size_t n = 0;
+    for (double t : g_arrivals[topic]) n += t >= wall0 && t <= wall1;
+    return n;
+  };
+  auto rate = [&](const std::string& topic) {
+    const double hz = during(topic) / sim_s;
+    std::printf("e2e_rate_%s_hz: %.3f\n", topic.c_str(), hz);
+    return hz;
+  };
+  const size_t sweeps = during("sweep"), classified = during("classified");
+  rate("sweep");
+  EXPECT_GE(int(sweeps), g_reversals - 2) << "one sweep per nodding reversal";
+  EXPECT_LE(int(sweeps), g_reversals + 2);
+  rate("classified");
+  EXPECT_GE(classified + 2, sweeps) << "a classified cloud per sweep";
+  EXPECT_LE(classified, sweeps + 2);
+  // The grids: published when the map changed, at most every publish period (wall time).
+  double publish_period = 1.0;
+  ros::param::get("/vegetation_map/publish_period_s", publish_period);
+  const size_t vegetation = during("vegetation"), cost = during("cost");
+  rate("vegetation");
+  rate("cost");
+  EXPECT_GE(vegetation, 1u);
+  EXPECT_LE(vegetation, classified + 2) << "a grid without a map change";
+  EXPECT_LE(double(vegetation), (wall1 - wall0) / publish_period + 2);
+  EXPECT_LE(cost + 1, vegetation + 2) << "vegetation and cost are published together";
+  EXPECT_LE(vegetation + 1, cost + 2);
+  // Once the map exists, every sweep it got is in a grid within ~2 publish periods.
+  const auto& grids = g_arrivals["vegetation"];
+  double worst = 0;
+  if (!grids.empty())
+    for (double t : g_arrivals["classified"]) {
+      if (t < grids.front()) continue;
+      const auto next = std::lower_bound(grids.begin(), grids.end(), t);
+      worst = std::max(worst, (next == grids.end() ? wallNow() : *next) - t);
+    }
+  std::printf("e2e_grid_latency_max_s: %.3f\n", worst);
+  EXPECT_LE(worst, 2 * publish_period + 0.5);
+  // Diagnostics: every stage's status about once per second of robot time (updater period 1 s).
+  const double all = rate("diagnostics");
+  EXPECT_LE(all, 20.0);
+  for (const char* stage : {"sweep_assembler", "remission_classifier", "vegetation_map", "global_planner"}) {
+    const double hz = rate(std::string("diagnostics_") + stage);
+    EXPECT_GE(hz, 0.3) << stage;
+    EXPECT_LE(hz, 3.0) << stage;
+  }
+}
+
+TEST_F(PipelineBag, PlannerPathReachesAStreetGoalAndAvoidsGrass) {
+  ASSERT_GE(g_reversals, 0) << "the bag was not played";
+  waitForFinalGrids();
+  nav_msgs::OccupancyGrid::ConstPtr vegetation, cost;
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    vegetation = g_last_vegetation, cost = g_last_cost;
+  }
+  ASSERT_TRUE(vegetation && cost) << "no vegetation / cost grid";
+  ASSERT_EQ(vegetation->info.width, cost->info.width);
+  ASSERT_EQ(vegetation->info.height, cost->info.height);
+  sim::World world;
+  ASSERT_TRUE(loadTruth(&world));
+  const std::string frame = cost->header.frame_id;
+  geometry_msgs::TransformStamped start_tf, end_tf;
+  try {
+    start_tf = g_bag_tf.lookupTransform(frame, "base_link", g_bag_begin + ros::Duration(1.0));
+    end_tf = g_bag_tf.lookupTransform(frame, "base_link", ros::Time(0));
+  } catch (const tf2::TransformException& e) {
+    FAIL() << "robot pose from the bag's tf: " << e.what();
+  }
+  const double sx = start_tf.transform.translation.x, sy = start_tf.transform.translation.y;
+  const double ex = end_tf.transform.translation.x, ey = end_tf.transform.translation.y;
+  // The goal: the known street cell nearest the robot's start, clear of everything but street
+  // by more than the planner's robot radius, and some way from where the robot stands now.
+  double robot_radius = 0.4;
+  ros::param::get("/global_planner/robot_radius_m", robot_radius);
+  auto clearStreet = [&](double x, double y) {  // grass-grown tile joints are street here
+    if (!isStreet(world.materialAt(x, y))) return false;
+    for (double r : {0.5 * (robot_radius + 0.2), robot_radius + 0.2})
+      for (int k = 0; k < 16; ++k) {
+        const double px = x + r * std::cos(k * M_PI / 8), py = y + r * std::sin(k * M_PI / 8);
+        const Material m = world.materialAt(px, py);
+        if ((!isStreet(m) && m != Material::TileJointGrass) || onGrass(world, px, py, 0.15)) return false;
+      }
+    return true;
+  };
+  double gx = 0, gy = 0, best = 1e9;
+  const int w = int(cost->info.width), h = int(cost->info.height);
+  for (int iy = 0; iy < h; ++iy)
+    for (int ix = 0; ix < w; ++ix) {
+      const size_t i = size_t(iy) * w + ix;
+      if (cost->data[i] < 0 || cost->data[i] > 20 || vegetation->data[i] < 0 || vegetation->data[i] >= 50) continue;
+      double x, y;
+      cellCentre(*cost, ix, iy, &x, &y);
+      const double d = std::hypot(x - sx, y - sy);
+      if (d >= best || std::hypot(x - ex, y - ey) < 2.0 || !clearStreet(x, y)) continue;
+      best = d, gx = x, gy = y;
+    }
+  ASSERT_LT(best, 1e9) << "no known street cell for a goal";
+  std::printf("e2e_robot_start: %.2f %.2f\ne2e_robot_end: %.2f %.2f\ne2e_goal: %.2f %.2f\n", sx, sy, ex, ey, gx, gy);
+
+  ros::NodeHandle nh;
+  ros::Subscriber path_sub = nh.subscribe("/path", 5, onPath);
+  ros::Subscriber status_sub = nh.subscribe("/planner_status", 20, onPlannerStatus);
+  ros::Publisher goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
+  const double give_up = wallNow() + 20.0;
+  while (goal_pub.getNumSubscribers() == 0 && wallNow() < give_up) ros::WallDuration(0.05).sleep();
+  ASSERT_GT(goal_pub.getNumSubscribers(), 0u) << "the GlobalPlanner never subscribed to its goal topic";
+  auto goal = boost::make_shared<geometry_msgs::PoseStamped>();
+  goal->header.frame_id = frame;
+  goal->header.stamp = ros::Time(0);  // the latest tf
+  goal->pose.position.x = gx;
+  goal->pose.position.y = gy;
+  goal->pose.orientation.w = 1.0;
+  const double sent = wallNow();
+  goal_pub.publish(geometry_msgs::PoseStampedConstPtr(goal));
+  // The planner's answer: a non-empty path ending at the goal (a latched older one may come first).
+  nav_msgs::Path::ConstPtr path;
+  const bool got = waitUntil([&] {
+    for (size_t k = 0; k < g_paths.size(); ++k) {
+      const auto& p = g_paths[k];
+      if (p->poses.empty() || g_arrivals["path"][k] < sent) continue;
+      const auto& last = p->poses.back().pose.position;
+      if (std::hypot(last.x - gx, last.y - gy) < 0.3) path = p;
+    }
+    return path != nullptr;
+  }, 20.0);
+  {
+    std::lock_guard<std::mutex> l(g_mutex);
+    std::string statuses;
+    for (const auto& s : g_planner_status) statuses += " " + s;
+    ASSERT_TRUE(got) << "no path to the goal; planner statuses:" << statuses;
+  }
+  EXPECT_EQ(path->header.frame_id, frame);
+  const auto& first = path->poses.front().pose.position;
+  EXPECT_LT(std::hypot(first.x - ex, first.y - ey), 1.0) << "the path starts where the robot is";
+  // No point of the path (every 5 cm along its segments) on truth grass, 0.15 m of border
+  // tolerance (a cell-sized path may graze the lawn's edge).
+  size_t points = 0, on_grass = 0;
+  double length = 0;
+  for (size_t k = 0; k < path->poses.size(); ++k) {
+    const auto& b = path->poses[k].pose.position;
+    const auto& a = path->poses[k ? k - 1 : 0].pose.position;
+    const double seg = std::hypot(b.x - a.x, b.y - a.y);
+    length += seg;
+    const int steps = std::max(1, int(std::ceil(seg / 0.05)));
+    for (int j = k ? 1 : 0; j <= steps; ++j) {
+      const double f = double(j) / steps;
+      ++points;
+      on_grass += onGrass(world, a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), 0.15);
+    }
+  }
+  std::printf("e2e_path_poses: %zu\ne2e_path_length_m: %.2f\ne2e_path_points_checked: %zu\n"
+              "e2e_path_points_on_grass: %zu\n",
+              path->poses.size(), length, points, on_grass);
+  EXPECT_EQ(on_grass, 0u) << "the path crosses the lawn";
+  EXPECT_GE(length, 1.5);
 }
 
 // One dynamic_reconfigure request of a double; the value the node reports back.
