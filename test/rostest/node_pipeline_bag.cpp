@@ -807,7 +807,7 @@ TEST_F(PipelineBag, DynamicReconfigureAppliesGoodAndRefusesBadValues) {
   EXPECT_TRUE(ros::param::get("/remission_classifier/max_range", param));
   EXPECT_EQ(param, 4.0);
   EXPECT_EQ(reconfigure("/remission_classifier", "max_range", 5.0), 5.0);
-  if (!g_standalone) return;  // no map in manager mode
+  // Both modes run the map (manager mode: vegetation_map.launch in pipeline_bag.test).
   // A lower clamp above the prior 0.5 is within its own bounds but an invalid map Config.
   EXPECT_EQ(reconfigure("/vegetation_map", "vegetation_clamp_min", 0.7), 0.001);
   EXPECT_EQ(reconfigure("/vegetation_map", "vegetation_clamp_min", 0.01), 0.01);
