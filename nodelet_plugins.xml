@@ -56,4 +56,16 @@
       cost (OccupancyGrid), surfaces (PointCloud2), markers (cubes); services ~save, ~reset;
       ~map_file resumed at start and autosaved (docs/map.md).</description>
   </class>
+  <class name="vegetation_nav/OdometryTf" type="vegetation_nav::OdometryTfNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>odom (nav_msgs/Odometry) -> tf header.frame_id -> child_frame_id, for bags or
+      base drivers that carry the odometry topic but not its tf (robot.launch odom_tf:=true;
+      docs/robot.md).</description>
+  </class>
+  <class name="vegetation_nav/StaticTransform" type="vegetation_nav::StaticTransformNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>One static tf ~parent_frame -> ~child_frame (~x ~y ~z, ~roll ~pitch ~yaw) on
+      /tf_static: tf2_ros's static_transform_publisher, which Debian's ROS lacks (robot.launch:
+      fixed tilt, map -> odom).</description>
+  </class>
 </library>

@@ -3,7 +3,8 @@
        nodes run on the bag's time, /use_sim_time) into launch/pipeline.launch.
          roslaunch vegetation_nav bag.launch bag:=out/demo/campus.bag remission_model:=out/demo/remission
        A bag of real drivers (scan, joint_states, imu/data, odom, no tilt tf): robot:=true adds
-       launch/robot.launch (URDF + robot_state_publisher). -->
+       launch/robot.launch (URDF + robot_state_publisher); a bag without any /tf also
+       odom_tf:=true map_odom_tf:=true (docs/robot.md). -->
   <arg name="bag" default="" doc="Bag to play (required): the simulate tool's output or a robot recording"/>
   <arg name="rate" default="1.0" doc="Playback rate (sim seconds per wall second)"/>
   <arg name="start" default="0" doc="[s] start this far into the bag"/>
@@ -11,6 +12,8 @@
   <arg name="loop" default="false" doc="Play the bag in a loop (the stages handle the time jump); false = the launch ends with the bag"/>
   <arg name="robot" default="false" doc="Also run launch/robot.launch: tf of the sensor head from the bag's joint_states"/>
   <arg name="platform" default="pioneer2at_nodding" doc="robot:=true: sensor head URDF (see robot.launch)"/>
+  <arg name="odom_tf" default="false" doc="robot:=true: tf odom -> base_link from the bag's odom, for a bag without /tf (see robot.launch)"/>
+  <arg name="map_odom_tf" default="false" doc="robot:=true: a static identity map -> odom, for a bag without localization (see robot.launch)"/>
   <arg name="standalone" default="false" doc="true = every stage a separate process (see pipeline.launch)"/>
   <arg name="manager" default="vegetation_nav_manager" doc="Nodelet manager of the pipeline"/>
   <arg name="bond" default="" doc="Extra nodelet load args; tests pass --no-bond"/>
@@ -31,6 +34,8 @@
         args="--clock --quiet -d $(arg delay) -r $(arg rate) -s $(arg start) $(arg _loop) $(arg bag)"/>
   <include if="$(arg robot)" file="$(find vegetation_nav)/launch/robot.launch">
     <arg name="platform" value="$(arg platform)"/>
+    <arg name="odom_tf" value="$(arg odom_tf)"/>
+    <arg name="map_odom_tf" value="$(arg map_odom_tf)"/>
   </include>
   <include file="$(find vegetation_nav)/launch/pipeline.launch">
     <arg name="standalone" value="$(arg standalone)"/>

@@ -45,6 +45,8 @@ void usage(FILE* f) {
                "  --start-time SEC   bag time of sim time 0 (default 1000000000)\n"
                "  --compression C    none | lz4 | bz2 (default lz4)\n"
                "  --no-truth-scans   omit /truth/material and /truth/incidence (smaller bag)\n"
+               "  --driver-topics-only  only what robot drivers publish: /scan, /joint_states,\n"
+               "                     /imu/data, /odom (no /tf, /tf_static, /truth/*)\n"
                "  --quiet            no progress lines\n");
 }
 
@@ -58,12 +60,14 @@ bool parseDouble(const char* s, double* out) {
 
 class BagSink : public sim::SimSink {
  public:
-  BagSink(rosbag::Bag* bag, double t0, bool truth_scans)
-      : bag_(bag), t0_(t0), truth_scans_(truth_scans) {}
+  // driver_only: a real robot's bag of its drivers' topics, for the robot.launch bring-up.
+  BagSink(rosbag::Bag* bag, double t0, bool truth_scans, bool driver_only)
+      : bag_(bag), t0_(t0), truth_scans_(truth_scans && !driver_only), driver_only_(driver_only) {}
   ros::Time at(double t) const { return toRosTime(t0_ + t); }
 
   // Messages from ros/sim_messages.hpp: the very ones the sim_live node publishes.
   void onPlatform(const sim::SimPlatformInfo& p) override {
+    if (driver_only_) return;
     const tf2_msgs::TFMessage m = sim_msgs::platformTf(p, at(0));
     // latched, like a robot_state_publisher's, so `rosbag play` delivers it to late joiners
     auto hdr = boost::make_shared<ros::M_string>();
@@ -94,6 +98,7 @@ class BagSink : public sim::SimSink {
   void onOdom(const sim::SimOdom& s) override {
     const ros::Time t = at(s.stamp);
     bag_->write("/odom", t, sim_msgs::odomMsg(s, t));
+    if (driver_only_) return;
     tf2_msgs::TFMessage tf;
     tf.transforms.push_back(sim_msgs::odomTf(s, t));
     bag_->write("/tf", t, tf);
@@ -101,11 +106,13 @@ class BagSink : public sim::SimSink {
   void onJoint(const sim::SimJoint& s) override {
     const ros::Time t = at(s.stamp);
     bag_->write("/joint_states", t, sim_msgs::jointMsg(s, t));
+    if (driver_only_) return;
     tf2_msgs::TFMessage tf;
     tf.transforms.push_back(sim_msgs::laserTf(s, t));
     bag_->write("/tf", t, tf);
   }
   void onLocalization(const sim::SimLocalization& s) override {
+    if (driver_only_) return;
     const ros::Time t = at(s.stamp);
     tf2_msgs::TFMessage tf;
     tf.transforms.push_back(sim_msgs::mapOdomTf(s, t));
@@ -113,6 +120,7 @@ class BagSink : public sim::SimSink {
     bag_->write("/truth/pose", t, sim_msgs::truthPoseMsg(s, t));
   }
   void onTruthTerrain(double stamp, Material terrain) override {
+    if (driver_only_) return;
     bag_->write("/truth/terrain", at(stamp), sim_msgs::terrainMsg(terrain));
   }
 
@@ -122,6 +130,7 @@ class BagSink : public sim::SimSink {
   rosbag::Bag* bag_;
   double t0_;
   bool truth_scans_;
+  bool driver_only_;
 };
 
 }  // namespace
@@ -130,7 +139,7 @@ int main(int argc, char** argv) {
   sim::SimConfig cfg;
   std::string out_dir, compression = "lz4";
   double t0 = 1e9;
-  bool quiet = false, truth_scans = true, have_scenario = false;
+  bool quiet = false, truth_scans = true, driver_only = false, have_scenario = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto need = [&](const char* what) -> const char* {
@@ -168,6 +177,8 @@ int main(int argc, char** argv) {
       quiet = true;
     } else if (a == "--no-truth-scans") {
       truth_scans = false;
+    } else if (a == "--driver-topics-only") {
+      driver_only = true;
     } else if (a == "--duration" || a == "--mount-height" || a == "--speed" || a == "--imu-rate" ||
                a == "--start-time") {
       const char* s = need(a.c_str());
@@ -239,7 +250,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "simulate: cannot write '%s': %s\n", tmp_path.c_str(), e.what());
     return 1;
   }
-  BagSink sink(&bag, t0, truth_scans);
+  BagSink sink(&bag, t0, truth_scans, driver_only);
   double next_report = 0.0;
   auto progress = [&](double t, double total) {
     if (quiet || (t < next_report && t < total)) return;

@@ -13,34 +13,20 @@
 // an out-of-bounds or invalid one refused with the old value kept.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
-#include <gtest/gtest.h>
-#include <limits.h>
 #include <nav_msgs/OccupancyGrid.h>
-#include <nodelet/NodeletLoad.h>
-#include <ros/master.h>
-#include <ros/ros.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
-#include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
-#include <cstdlib>
 #include <map>
 #include <mutex>
-#include <string>
-#include <vector>
 
+#include "bag_test_support.hpp"
 #include "vegetation_nav/core/sim/material.hpp"
-#include "vegetation_nav/core/sweep/sweep.hpp"
-#include "vegetation_nav/ros/sweep_conversions.hpp"
 
 using namespace vegetation_nav;
+using namespace vegetation_nav::bag_test;
 
 namespace {
 
@@ -49,22 +35,6 @@ std::vector<sensor_msgs::PointCloud2::ConstPtr> g_sweeps, g_classified;
 std::string g_bin, g_tmp;
 bool g_standalone = false;  // ~fixture_dir given: pipeline.launch standalone:=true
 size_t g_vegetation_grids = 0;
-
-int run(const std::string& cmd) {
-  const std::string full = cmd + " > " + g_tmp + "/log.txt 2>&1";
-  const int rc = std::system(full.c_str());
-  if (rc != 0) {
-    std::string log;
-    if (FILE* f = std::fopen((g_tmp + "/log.txt").c_str(), "r")) {
-      char buf[4096];
-      size_t n;
-      while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) log.append(buf, n);
-      std::fclose(f);
-    }
-    ADD_FAILURE() << "command failed (" << rc << "): " << cmd << "\n" << log;
-  }
-  return rc;
-}
 
 // The newest diagnostics key/values of each status whose name mentions the assembler.
 std::map<std::string, std::string> g_assembler_diag;
@@ -88,20 +58,6 @@ void onClassified(const sensor_msgs::PointCloud2::ConstPtr& m) {
   g_classified.push_back(m);
 }
 
-// Whether `node` subscribes to `topic`, by the master's system state.
-bool subscribes(const std::string& topic, const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  if (!ros::master::execute("getSystemState", args, result, payload, true)) return false;
-  XmlRpc::XmlRpcValue& subs = payload[1];
-  for (int i = 0; i < subs.size(); ++i) {
-    if (std::string(subs[i][0]) != topic) continue;
-    for (int j = 0; j < subs[i][1].size(); ++j)
-      if (std::string(subs[i][1][j]) == node) return true;
-  }
-  return false;
-}
-
 struct TruthScan {
   std::vector<uint8_t> material;
   std::vector<float> range;
@@ -110,40 +66,26 @@ struct TruthScan {
 class PipelineBag : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
-    char exe[PATH_MAX] = {0};
-    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-    ASSERT_GT(n, 0);
-    g_bin = std::string(exe, size_t(n));
-    g_bin = g_bin.substr(0, g_bin.rfind('/'));
+    g_bin = executableDir();
+    ASSERT_FALSE(g_bin.empty());
     if (ros::param::get("~fixture_dir", g_tmp)) {
       g_standalone = true;
       ASSERT_EQ(std::system(("mkdir -p " + g_tmp).c_str()), 0);
       return;
     }
-    char tmpl[] = "/tmp/vegnav_pipeline_XXXXXX";
-    ASSERT_NE(::mkdtemp(tmpl), nullptr);
-    g_tmp = tmpl;
+    g_tmp = makeTempDir("vegnav_pipeline");
+    ASSERT_FALSE(g_tmp.empty());
   }
-  static void TearDownTestCase() {
-    if (!g_tmp.empty() && std::getenv("VEGNAV_KEEP_TEST_DIR") == nullptr)
-      (void)std::system(("rm -rf " + g_tmp).c_str());
-  }
+  static void TearDownTestCase() { removeTempDir(g_tmp); }
 };
 
 TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   // --- fixture: bags and a model ---
-  ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 11 --duration 30 --quiet --output " +
-                g_tmp + "/train"),
-            0);
   ASSERT_EQ(run(g_bin + "/simulate --scenario training --seed 12 --duration 30 --quiet --output " +
-                g_tmp + "/test"),
+                    g_tmp + "/test",
+                g_tmp),
             0);
-  ASSERT_EQ(run(g_bin + "/process_bag --quiet --bag " + g_tmp +
-                "/train/training.bag --truth-training-set " + g_tmp + "/train.csv"),
-            0);
-  ASSERT_EQ(run(g_bin + "/train_remission --input " + g_tmp + "/train.csv --output " + g_tmp +
-                "/model --search-samples 500 --train-samples 3000 --log2-l -5:-5 --log2-c 1:1"),
-            0);
+  ASSERT_TRUE(trainSmallRemissionModel(g_bin, g_tmp));
 
   ros::NodeHandle nh;
   if (g_standalone) {
@@ -157,14 +99,8 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   if (!g_standalone) {
     nh.setParam("/remission_classifier/model", g_tmp + "/model");
     nh.setParam("/remission_classifier/lazy", true);
-    ros::ServiceClient load =
-        nh.serviceClient<nodelet::NodeletLoad>("/vegetation_nav_manager/load_nodelet");
-    ASSERT_TRUE(load.waitForExistence(ros::Duration(20.0)));
-    nodelet::NodeletLoad srv;
-    srv.request.name = "/remission_classifier";
-    srv.request.type = "vegetation_nav/RemissionClassifier";
-    ASSERT_TRUE(load.call(srv));
-    ASSERT_TRUE(srv.response.success);
+    ASSERT_TRUE(loadNodelet("/vegetation_nav_manager", "/remission_classifier",
+                            "vegetation_nav/RemissionClassifier"));
   }
 
   ros::Subscriber s1 = nh.subscribe("/sweep", 50, onSweep);
@@ -176,37 +112,21 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   ros::Publisher scan = nh.advertise<sensor_msgs::LaserScan>("/scan", 1000);
 
   // The stages subscribe lazily: wait until the chain is connected.
-  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(20.0);
-  while ((scan.getNumSubscribers() == 0 || tf.getNumSubscribers() == 0) &&
-         ros::WallTime::now() < give_up)
-    ros::WallDuration(0.05).sleep();
+  waitFor([&] { return scan.getNumSubscribers() > 0 && tf.getNumSubscribers() > 0; }, 20.0);
   ASSERT_GT(scan.getNumSubscribers(), 0u) << "the SweepAssembler never subscribed to /scan";
   // Standalone, the classifier process starts with the fixture: wait until it listens (the
   // map subscribes to classified, so the lazy classifier subscribes to sweep).
-  while (g_standalone && !subscribes("/sweep", "/remission_classifier") && ros::WallTime::now() < give_up + ros::WallDuration(20.0))
-    ros::WallDuration(0.1).sleep();
   if (g_standalone) {
-    ASSERT_TRUE(subscribes("/sweep", "/remission_classifier")) << "the classifier never subscribed to /sweep";
+    ASSERT_TRUE(waitFor([] { return subscribes("/sweep", "/remission_classifier"); }, 40.0))
+        << "the classifier never subscribed to /sweep";
   }
   ros::WallDuration(1.0).sleep();
 
   // --- play the test bag (rate 3), keeping the truth and the tilt here ---
-  rosbag::Bag bag;
-  bag.open(g_tmp + "/test/training.bag", rosbag::bagmode::Read);
-  rosbag::View view(bag);
   std::map<uint64_t, TruthScan> truth;
   std::vector<uint64_t> scan_stamps;
   std::vector<double> tilts;
-  const double rate = 3.0;
-  const ros::Time bag0 = view.getBeginTime();
-  const ros::WallTime wall0 = ros::WallTime::now();
-  for (const rosbag::MessageInstance& mi : view) {
-    const ros::WallTime due = wall0 + ros::WallDuration((mi.getTime() - bag0).toSec() / rate);
-    const ros::WallDuration wait = due - ros::WallTime::now();
-    if (wait > ros::WallDuration(0)) wait.sleep();
-    rosgraph_msgs::Clock c;
-    c.clock = mi.getTime();
-    clock.publish(c);
+  playBag(g_tmp + "/test/training.bag", 3.0, clock, [&](const rosbag::MessageInstance& mi) {
     const std::string& t = mi.getTopic();
     if (t == "/tf") {
       if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) tf.publish(m);
@@ -228,46 +148,19 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
         for (size_t k = 0; k < m->name.size() && k < m->position.size(); ++k)
           if (m->name[k] == "tilt_joint") tilts.push_back(m->position[k]);
     }
-  }
+  });
   ros::WallDuration(2.0).sleep();
   std::lock_guard<std::mutex> l(g_mutex);
 
   // Expected sweeps: one per tilt reversal of the recorded joint (hysteresis 0.01 rad).
-  int reversals = 0, dir = 0;
-  double extreme = tilts.empty() ? 0.0 : tilts.front();
-  for (double a : tilts) {
-    if (dir == 0) {
-      if (std::fabs(a - extreme) > 0.01) dir = a > extreme ? 1 : -1, extreme = a;
-    } else if (dir > 0) {
-      if (a > extreme)
-        extreme = a;
-      else if (a < extreme - 0.01)
-        ++reversals, dir = -1, extreme = a;
-    } else {
-      if (a < extreme)
-        extreme = a;
-      else if (a > extreme + 0.01)
-        ++reversals, dir = 1, extreme = a;
-    }
-  }
+  const int reversals = countTiltReversals(tilts);
   ASSERT_GE(reversals, 5) << "the bag does not nod";
   EXPECT_GE(int(g_sweeps.size()), reversals - 2);
   EXPECT_LE(int(g_sweeps.size()), reversals + 2);
 
-  const std::vector<std::string> fields = {"x",     "y",         "z",    "remission",
-                                           "range", "incidence", "beam", "scan"};
   for (const auto& m : g_sweeps) {
-    ASSERT_GE(m->fields.size(), fields.size());
-    for (size_t i = 0; i < fields.size(); ++i) EXPECT_EQ(m->fields[i].name, fields[i]);
-    EXPECT_EQ(m->header.frame_id, "odom");
-    EXPECT_GT(m->height, 1u);
-    EXPECT_EQ(m->width, 181u);
-    Sweep sw;
-    std::string why;
-    ASSERT_TRUE(fromMsg(*m, &sw, &why)) << why;
-    size_t valid = 0;
-    for (const auto& p : sw.points) valid += p.valid();
-    EXPECT_GT(valid, sw.points.size() / 4);
+    expectSweep(*m);
+    if (HasFatalFailure()) return;
   }
 
   // Classified clouds: p_vegetation present; labels vs. truth within 5 m (rows are the
@@ -401,13 +294,4 @@ TEST_F(PipelineBag, DynamicReconfigureAppliesGoodAndRefusesBadValues) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "node_pipeline_bag");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int rc = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return rc;
-}
+int main(int argc, char** argv) { return runTestsSpinning(argc, argv, "node_pipeline_bag"); }
