@@ -1,18 +1,15 @@
 #pragma once
 // What the rostest nodes that play a simulated bag into a running pipeline share
-// (node_pipeline_bag, node_robot_bag): the fixture (the package's tools next to the test
-// executable, a temp dir, a small remission model), loading nodelets into the manager, the
-// paced bag playback and the sweep checks. Header-only: each test node is one executable.
+// (node_pipeline_bag, node_robot_bag), on top of rostest_fixture.hpp (tools, temp dir, model):
+// loading nodelets into the manager, the paced bag playback and the sweep checks. Header-only:
+// each test node is one executable.
 #include <gtest/gtest.h>
-#include <limits.h>
 #include <nodelet/NodeletLoad.h>
-#include <ros/master.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/PointCloud2.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -21,64 +18,17 @@
 #include <string>
 #include <vector>
 
+#include "rostest_fixture.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 
 namespace vegetation_nav {
 namespace bag_test {
 
-/// The folder of this executable: the package's tools (simulate, train_remission, ...) sit
-/// next to it in the devel space.
-inline std::string executableDir() {
-  char exe[PATH_MAX] = {0};
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) return "";
-  const std::string path(exe, size_t(n));
-  return path.substr(0, path.rfind('/'));
-}
-
-/// A fresh /tmp/<prefix>_XXXXXX; empty on failure.
-inline std::string makeTempDir(const std::string& prefix) {
-  std::string tmpl = "/tmp/" + prefix + "_XXXXXX";
-  if (::mkdtemp(&tmpl[0]) == nullptr) return "";
-  return tmpl;
-}
-
 /// Removes `dir` unless VEGNAV_KEEP_TEST_DIR is set (to look at a failed run's fixture).
 inline void removeTempDir(const std::string& dir) {
   if (!dir.empty() && std::getenv("VEGNAV_KEEP_TEST_DIR") == nullptr)
     (void)std::system(("rm -rf " + dir).c_str());
-}
-
-/// Runs `cmd` with its output in <dir>/log.txt; a failure is a test failure showing that log.
-inline int run(const std::string& cmd, const std::string& dir) {
-  const std::string full = cmd + " > " + dir + "/log.txt 2>&1";
-  const int rc = std::system(full.c_str());
-  if (rc != 0) {
-    std::string log;
-    if (FILE* f = std::fopen((dir + "/log.txt").c_str(), "r")) {
-      char buf[4096];
-      size_t n;
-      while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) log.append(buf, n);
-      std::fclose(f);
-    }
-    ADD_FAILURE() << "command failed (" << rc << "): " << cmd << "\n" << log;
-  }
-  return rc;
-}
-
-/// A small remission model at <dir>/model: a 30 s nodding Pioneer on the training scenario
-/// (seed 11), its truth-labelled training set, train_remission at one grid point.
-inline bool trainSmallRemissionModel(const std::string& bin, const std::string& dir) {
-  return run(bin + "/simulate --scenario training --seed 11 --duration 30 --quiet --output " + dir +
-                 "/train",
-             dir) == 0 &&
-         run(bin + "/process_bag --quiet --bag " + dir + "/train/training.bag --truth-training-set " +
-                 dir + "/train.csv",
-             dir) == 0 &&
-         run(bin + "/train_remission --input " + dir + "/train.csv --output " + dir +
-                 "/model --search-samples 500 --train-samples 3000 --log2-l -5:-5 --log2-c 1:1",
-             dir) == 0;
 }
 
 /// Loads nodelet `name` of `type` into the running `manager` (its parameters set before).
@@ -97,20 +47,6 @@ inline bool loadNodelet(const std::string& manager, const std::string& name, con
     return false;
   }
   return true;
-}
-
-/// Whether `node` subscribes to `topic`, by the master's system state.
-inline bool subscribes(const std::string& topic, const std::string& node) {
-  XmlRpc::XmlRpcValue args, result, payload;
-  args[0] = ros::this_node::getName();
-  if (!ros::master::execute("getSystemState", args, result, payload, true)) return false;
-  XmlRpc::XmlRpcValue& subs = payload[1];
-  for (int i = 0; i < subs.size(); ++i) {
-    if (std::string(subs[i][0]) != topic) continue;
-    for (int j = 0; j < subs[i][1].size(); ++j)
-      if (std::string(subs[i][1][j]) == node) return true;
-  }
-  return false;
 }
 
 /// Waits (wall time) until `ready` holds or `seconds` have passed; the last value of `ready`.

@@ -27,6 +27,7 @@
 
 using namespace vegetation_nav;
 using namespace vegetation_nav::bag_test;
+using namespace vegetation_nav::rostest_fixture;
 
 namespace {
 
@@ -66,14 +67,14 @@ struct TruthScan {
 class PipelineBag : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
-    g_bin = executableDir();
+    g_bin = toolDir();
     ASSERT_FALSE(g_bin.empty());
     if (ros::param::get("~fixture_dir", g_tmp)) {
       g_standalone = true;
       ASSERT_EQ(std::system(("mkdir -p " + g_tmp).c_str()), 0);
       return;
     }
-    g_tmp = makeTempDir("vegnav_pipeline");
+    g_tmp = makeTempDir("vegnav_pipeline_");
     ASSERT_FALSE(g_tmp.empty());
   }
   static void TearDownTestCase() { removeTempDir(g_tmp); }
@@ -85,7 +86,7 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
                     g_tmp + "/test",
                 g_tmp),
             0);
-  ASSERT_TRUE(trainSmallRemissionModel(g_bin, g_tmp));
+  ASSERT_TRUE(trainRemissionModel(g_bin, g_tmp, "train", "training", 11, 30, "", "model"));
 
   ros::NodeHandle nh;
   if (g_standalone) {

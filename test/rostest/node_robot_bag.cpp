@@ -3,10 +3,11 @@
 // tilt_joint, /imu/data, /odom; no /tf, no /tf_static, no /truth). Every transform the pipeline
 // needs must come from launch/robot.launch: robot_state_publisher (URDF + joint_states: the
 // tilt), OdometryTf (odom -> base_link from /odom) and the static map -> odom. The fixture and
-// the playback are node_pipeline_bag's (bag_test_support.hpp); the classifier and the map are
-// loaded into the pipeline's manager once the model exists. Checked: the bag holds the driver
-// topics only, sweeps (one per tilt reversal, the contract's fields), classified clouds with
-// p_vegetation and evidence, the map's grids in `map` with the ground where it is.
+// the playback are node_pipeline_bag's (rostest_fixture.hpp, bag_test_support.hpp); the
+// classifier and the map are loaded into the pipeline's manager once the model exists.
+// Checked: the bag holds the driver topics only, sweeps (one per tilt reversal, the contract's
+// fields), classified clouds with p_vegetation and evidence, the map's grids in `map` with the
+// ground where it is.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
@@ -23,6 +24,7 @@
 
 using namespace vegetation_nav;
 using namespace vegetation_nav::bag_test;
+using namespace vegetation_nav::rostest_fixture;
 
 namespace {
 
@@ -67,9 +69,9 @@ std::string g_bin, g_tmp;
 class RobotBag : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
-    g_bin = executableDir();
+    g_bin = toolDir();
     ASSERT_FALSE(g_bin.empty());
-    g_tmp = makeTempDir("vegnav_robot");
+    g_tmp = makeTempDir("vegnav_robot_");
     ASSERT_FALSE(g_tmp.empty());
   }
   static void TearDownTestCase() { removeTempDir(g_tmp); }
@@ -91,7 +93,7 @@ TEST_F(RobotBag, DriverTopicsOnlyGiveSweepsClassificationAndMap) {
     const std::set<std::string> driver = {"/imu/data", "/joint_states", "/odom", "/scan"};
     ASSERT_EQ(topics, driver) << "the bag must hold the driver topics and nothing else (no tf)";
   }
-  ASSERT_TRUE(trainSmallRemissionModel(g_bin, g_tmp));
+  ASSERT_TRUE(trainRemissionModel(g_bin, g_tmp, "train", "training", 11, 30, "", "model"));
 
   ros::NodeHandle nh;
   nh.setParam("/remission_classifier/model", g_tmp + "/model");
