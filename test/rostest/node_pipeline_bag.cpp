@@ -46,17 +46,17 @@
 #include <functional>
 #include <map>
 #include <mutex>
-#include <string>
-#include <vector>
 
 #include "vegetation_nav/core/map/grid_files.hpp"
 #include "vegetation_nav/core/sim/material.hpp"
 #include "vegetation_nav/core/sim/world.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
-#include "rostest_fixture.hpp"
+#include "bag_test_support.hpp"
 
 using namespace vegetation_nav;
+using namespace vegetation_nav::bag_test;
+using namespace vegetation_nav::rostest_fixture;
 
 namespace {
 
@@ -136,8 +136,6 @@ void onClassified(const sensor_msgs::PointCloud2::ConstPtr& m) {
   arrived("classified");
 }
 
-using rostest_fixture::subscribes;
-
 struct TruthScan {
   std::vector<uint8_t> material;
   std::vector<float> range;
@@ -146,25 +144,25 @@ struct TruthScan {
 class PipelineBag : public ::testing::Test {
  protected:
   static void SetUpTestCase() {
-    g_bin = rostest_fixture::toolDir();
+    g_bin = toolDir();
+    ASSERT_FALSE(g_bin.empty());
     if (ros::param::get("~fixture_dir", g_tmp)) {
       g_standalone = true;
       ASSERT_EQ(std::system(("mkdir -p " + g_tmp).c_str()), 0);
       return;
     }
-    g_tmp = rostest_fixture::makeTempDir("vegnav_pipeline_");
+    g_tmp = makeTempDir("vegnav_pipeline_");
     ASSERT_FALSE(g_tmp.empty());
   }
   static void TearDownTestCase() {
     g_e2e_subs.clear();
-    if (!g_tmp.empty() && std::getenv("VEGNAV_KEEP_TEST_DIR") == nullptr)
-      (void)std::system(("rm -rf " + g_tmp).c_str());
+    removeTempDir(g_tmp);
   }
 };
 
 TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   // --- fixture: bags and a model ---
-  ASSERT_TRUE(rostest_fixture::trainRemissionModel(g_bin, g_tmp, "train", "training", 11, 30, "", "model"));
+  ASSERT_TRUE(trainRemissionModel(g_bin, g_tmp, "train", "training", 11, 30, "", "model"));
   ASSERT_EQ(run(g_bin + "/simulate --scenario test --seed 12 --duration 30 --quiet --output " +
                 g_tmp + "/test"),
             0);
@@ -182,14 +180,8 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   if (!g_standalone) {
     nh.setParam("/remission_classifier/model", g_tmp + "/model");
     nh.setParam("/remission_classifier/lazy", true);
-    ros::ServiceClient load =
-        nh.serviceClient<nodelet::NodeletLoad>("/vegetation_nav_manager/load_nodelet");
-    ASSERT_TRUE(load.waitForExistence(ros::Duration(20.0)));
-    nodelet::NodeletLoad srv;
-    srv.request.name = "/remission_classifier";
-    srv.request.type = "vegetation_nav/RemissionClassifier";
-    ASSERT_TRUE(load.call(srv));
-    ASSERT_TRUE(srv.response.success);
+    ASSERT_TRUE(loadNodelet("/vegetation_nav_manager", "/remission_classifier",
+                            "vegetation_nav/RemissionClassifier"));
   }
 
   ros::Subscriber s1 = nh.subscribe("/sweep", 50, onSweep);
@@ -201,40 +193,22 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
   ros::Publisher scan = nh.advertise<sensor_msgs::LaserScan>("/scan", 1000);
 
   // The stages subscribe lazily: wait until the chain is connected.
-  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(20.0);
-  while ((scan.getNumSubscribers() == 0 || tf.getNumSubscribers() == 0) &&
-         ros::WallTime::now() < give_up)
-    ros::WallDuration(0.05).sleep();
+  waitFor([&] { return scan.getNumSubscribers() > 0 && tf.getNumSubscribers() > 0; }, 20.0);
   ASSERT_GT(scan.getNumSubscribers(), 0u) << "the SweepAssembler never subscribed to /scan";
   // Standalone, the classifier process starts with the fixture: wait until it listens (the
   // map subscribes to classified, so the lazy classifier subscribes to sweep).
-  while (g_standalone && !subscribes("/sweep", "/remission_classifier") && ros::WallTime::now() < give_up + ros::WallDuration(20.0))
-    ros::WallDuration(0.1).sleep();
   if (g_standalone) {
-    ASSERT_TRUE(subscribes("/sweep", "/remission_classifier")) << "the classifier never subscribed to /sweep";
+    ASSERT_TRUE(waitFor([] { return subscribes("/sweep", "/remission_classifier"); }, 40.0))
+        << "the classifier never subscribed to /sweep";
   }
   ros::WallDuration(1.0).sleep();
 
   // --- play the test bag (rate 3), keeping the truth and the tilt here ---
-  rosbag::Bag bag;
-  bag.open(testBag(), rosbag::bagmode::Read);
-  rosbag::View view(bag);
   std::map<uint64_t, TruthScan> truth;
   std::vector<uint64_t> scan_stamps;
   std::vector<double> tilts;
-  const double rate = 3.0;
-  const ros::Time bag0 = view.getBeginTime();
-  const ros::WallTime wall0 = ros::WallTime::now();
-  g_bag_begin = bag0;
-  g_bag_end = view.getEndTime();
-  g_play_wall0 = wall0.toSec();
-  for (const rosbag::MessageInstance& mi : view) {
-    const ros::WallTime due = wall0 + ros::WallDuration((mi.getTime() - bag0).toSec() / rate);
-    const ros::WallDuration wait = due - ros::WallTime::now();
-    if (wait > ros::WallDuration(0)) wait.sleep();
-    rosgraph_msgs::Clock c;
-    c.clock = mi.getTime();
-    clock.publish(c);
+  g_play_wall0 = wallNow();
+  playBag(testBag(), 3.0, clock, [&](const rosbag::MessageInstance& mi) {
     const std::string& t = mi.getTopic();
     if (t == "/tf") {
       if (auto m = mi.instantiate<tf2_msgs::TFMessage>()) {
@@ -262,48 +236,21 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
         for (size_t k = 0; k < m->name.size() && k < m->position.size(); ++k)
           if (m->name[k] == "tilt_joint") tilts.push_back(m->position[k]);
     }
-  }
+  }, &g_bag_begin, &g_bag_end);
   g_play_wall1 = wallNow();
   ros::WallDuration(2.0).sleep();
   std::lock_guard<std::mutex> l(g_mutex);
 
   // Expected sweeps: one per tilt reversal of the recorded joint (hysteresis 0.01 rad).
-  int reversals = 0, dir = 0;
-  double extreme = tilts.empty() ? 0.0 : tilts.front();
-  for (double a : tilts) {
-    if (dir == 0) {
-      if (std::fabs(a - extreme) > 0.01) dir = a > extreme ? 1 : -1, extreme = a;
-    } else if (dir > 0) {
-      if (a > extreme)
-        extreme = a;
-      else if (a < extreme - 0.01)
-        ++reversals, dir = -1, extreme = a;
-    } else {
-      if (a < extreme)
-        extreme = a;
-      else if (a > extreme + 0.01)
-        ++reversals, dir = 1, extreme = a;
-    }
-  }
+  const int reversals = countTiltReversals(tilts);
   g_reversals = reversals;
   ASSERT_GE(reversals, 5) << "the bag does not nod";
   EXPECT_GE(int(g_sweeps.size()), reversals - 2);
   EXPECT_LE(int(g_sweeps.size()), reversals + 2);
 
-  const std::vector<std::string> fields = {"x",     "y",         "z",    "remission",
-                                           "range", "incidence", "beam", "scan"};
   for (const auto& m : g_sweeps) {
-    ASSERT_GE(m->fields.size(), fields.size());
-    for (size_t i = 0; i < fields.size(); ++i) EXPECT_EQ(m->fields[i].name, fields[i]);
-    EXPECT_EQ(m->header.frame_id, "odom");
-    EXPECT_GT(m->height, 1u);
-    EXPECT_EQ(m->width, 181u);
-    Sweep sw;
-    std::string why;
-    ASSERT_TRUE(fromMsg(*m, &sw, &why)) << why;
-    size_t valid = 0;
-    for (const auto& p : sw.points) valid += p.valid();
-    EXPECT_GT(valid, sw.points.size() / 4);
+    expectSweep(*m);
+    if (HasFatalFailure()) return;
   }
 
   // Classified clouds: p_vegetation present; labels vs. truth within 5 m (rows are the
@@ -774,13 +721,4 @@ TEST_F(PipelineBag, DynamicReconfigureAppliesGoodAndRefusesBadValues) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "node_pipeline_bag");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int rc = RUN_ALL_TESTS();
-  spinner.stop();
-  ros::shutdown();
-  return rc;
-}
+int main(int argc, char** argv) { return runTestsSpinning(argc, argv, "node_pipeline_bag"); }
