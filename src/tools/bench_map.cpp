@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   double best_octo = 1e30, best_ray = 1e30, best_def = 1e30, best_layers = 1e30;
   double best_octo_sweep = 1e30;
   std::size_t octo_leaves = 0, octo_bytes = 0;
-  double ray_bytes_per_voxel = 0, def_bytes_per_voxel = 0;
+  double ray_bytes_per_voxel = 0, def_bytes_per_voxel = 0, def_height_bytes_per_voxel = 0;
   std::size_t ray_leaves = 0, def_leaves = 0;
   VegetationMapStats ray_stats, def_stats;
   for (std::size_t round = 0; round < rounds; ++round) {
@@ -199,6 +199,8 @@ int main(int argc, char** argv) {
       best_layers = std::min(best_layers, t_layers);
       def_bytes_per_voxel = map.bytesPerVoxel();
       def_leaves = map.tree().getNumLeafNodes();
+      def_height_bytes_per_voxel =
+          def_leaves ? static_cast<double>(map.columnHeightBytes()) / def_leaves : 0.0;
       def_stats = map.stats();
     }
     std::fprintf(stderr,
@@ -222,6 +224,8 @@ int main(int argc, char** argv) {
   std::printf("octomap_node_bytes: %zu\n", sizeof(octomap::OcTreeNode));
   std::printf("map_bytes_per_voxel: %.2f\n", def_bytes_per_voxel);
   std::printf("map_bytes_per_voxel_raycast: %.2f\n", ray_bytes_per_voxel);
+  // The per-column sub-voxel heights (a 2D grid beside the tree, like the layers).
+  std::printf("map_column_height_bytes_per_voxel: %.2f\n", def_height_bytes_per_voxel);
   std::printf("octomap_bytes_per_voxel: %.2f\n",
               octo_leaves ? static_cast<double>(octo_bytes) / octo_leaves : 0.0);
   std::printf("map_leaves: %zu\nmap_leaves_raycast: %zu\noctomap_leaves: %zu\n", def_leaves,

@@ -93,7 +93,19 @@ struct HitAcc {
   uint64_t packed;
   float evidence;
   uint32_t observations;
+  float dz_sum;     ///< [m] sum of the points' z minus the voxel centre (all points)
+  uint32_t points;  ///< points behind dz_sum
 };
+
+/// Merges `n` points with offset sum `dz_sum` [m] into a mean of `*count` points (quantized
+/// in steps of `q` m, count saturating at 255: the mean then weighs history as 255 points).
+void mergeMean(int8_t* mean, uint8_t* count, double dz_sum, uint32_t n, double q) {
+  if (n == 0) return;
+  const double old_n = *count;
+  const double m = (*mean * q * old_n + dz_sum) / (old_n + n);
+  *mean = static_cast<int8_t>(std::max(-127.0, std::min(127.0, std::round(m / q))));
+  *count = static_cast<uint8_t>(std::min<uint32_t>(255u, *count + n));
+}
 
 }  // namespace
 
@@ -103,6 +115,7 @@ struct VegetationMap::Buffers {
   KeyMap free_set;
   std::vector<uint64_t> free_keys;
   std::vector<VoxelUpdate> updates;
+  std::vector<uint32_t> hit_order;  ///< hits by ascending z (sub-voxel height tracking)
   std::vector<octomap::OcTreeKey> changed;
   std::vector<Eigen::Vector3d> origins;
   KeyMap dirty_set;               ///< dirty tiles (tx | ty << 16), deduplicated
@@ -229,6 +242,8 @@ void VegetationMap::reset() {
   applyConfigToTree();
   layers_ = MapLayers();
   layer_kx0_ = layer_ky0_ = 0;
+  heights_ = Grid2D<ColumnHeight>();
+  height_kx0_ = height_ky0_ = 0;
   buf_->dirty_tiles.clear();
   buf_->dirty_set.clear();
   have_z_ = false;
@@ -378,8 +393,10 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
     bool inserted;
     const uint64_t packed = packKey(key);
     uint32_t* idx = b.hit_index.findOrInsert(packed, static_cast<uint32_t>(b.hits.size()), &inserted);
-    if (inserted) b.hits.push_back(HitAcc{packed, 0.0f, 0});
+    if (inserted) b.hits.push_back(HitAcc{packed, 0.0f, 0, 0.0f, 0});
     HitAcc& h = b.hits[*idx];
+    h.dz_sum += static_cast<float>(pt.z() - tree_->keyToCoord(key[2]));
+    ++h.points;
     if (pv == prior_f_) {
       ++stats_.points_no_evidence;
     } else {
@@ -400,6 +417,7 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
     }
   }
 
+  updateHeights();
   // One update per voxel: hits (summed evidence), then cleared voxels that were not hit.
   b.updates.clear();
   b.updates.reserve(b.hits.size() + b.free_keys.size());
@@ -440,6 +458,104 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
   }
   ++stats_.sweeps;
   return true;
+}
+
+// ---------------------------------------------------------------------- sub-voxel heights
+
+void VegetationMap::ensureHeights(int kx0, int ky0, int kx1, int ky1) {
+  constexpr int kMargin = 64;  // as the layers: fewer reallocations while the map grows
+  const int sx = heights_.sizeX(), sy = heights_.sizeY();
+  if (!heights_.empty() && kx0 >= height_kx0_ && ky0 >= height_ky0_ && kx1 < height_kx0_ + sx &&
+      ky1 < height_ky0_ + sy)
+    return;
+  int nx0 = kx0 - kMargin, ny0 = ky0 - kMargin, nx1 = kx1 + kMargin, ny1 = ky1 + kMargin;
+  if (!heights_.empty()) {
+    nx0 = std::min(nx0, height_kx0_);
+    ny0 = std::min(ny0, height_ky0_);
+    nx1 = std::max(nx1, height_kx0_ + sx - 1);
+    ny1 = std::max(ny1, height_ky0_ + sy - 1);
+  }
+  nx0 = std::max(nx0, 0);
+  ny0 = std::max(ny0, 0);
+  nx1 = std::min(nx1, 65535);
+  ny1 = std::min(ny1, 65535);
+  const int w = nx1 - nx0 + 1, h = ny1 - ny0 + 1;
+  if (heights_.empty()) {
+    const double res = tree_->getResolution();
+    heights_ = Grid2D<ColumnHeight>((nx0 - 32768) * res, (ny0 - 32768) * res, res, w, h,
+                                    ColumnHeight());
+  } else {
+    heights_.reshape(nx0 - height_kx0_, ny0 - height_ky0_, w, h);
+  }
+  height_kx0_ = nx0;
+  height_ky0_ = ny0;
+}
+
+const ColumnHeight* VegetationMap::columnHeight(int kx, int ky) const {
+  const int ix = kx - height_kx0_, iy = ky - height_ky0_;
+  if (!heights_.inside(ix, iy)) return nullptr;
+  const ColumnHeight& c = heights_.at(ix, iy);
+  return c.top_n || c.bottom_n ? &c : nullptr;
+}
+
+// Follows the lowest run of every hit column without reading the tree: hits at or just above
+// the tracked top (within surface_min_gap) raise the top, hits far above are other patches
+// (a table, a canopy), hits far below start a new lowest run (ground seen under a table).
+// Where the tree's run ends elsewhere (ray casting cleared a voxel), extraction falls back to
+// the voxel centres, so tracking errors cost precision, never correctness.
+void VegetationMap::updateHeights() {
+  Buffers& b = *buf_;
+  if (b.hits.empty()) return;
+  int kx0 = 65535, ky0 = 65535, kx1 = 0, ky1 = 0;
+  b.hit_order.resize(b.hits.size());
+  for (std::size_t i = 0; i < b.hits.size(); ++i) {
+    b.hit_order[i] = static_cast<uint32_t>(i);
+    const int kx = static_cast<int>(b.hits[i].packed & 0xFFFF);
+    const int ky = static_cast<int>((b.hits[i].packed >> 16) & 0xFFFF);
+    kx0 = std::min(kx0, kx);
+    kx1 = std::max(kx1, kx);
+    ky0 = std::min(ky0, ky);
+    ky1 = std::max(ky1, ky);
+  }
+  ensureHeights(kx0, ky0, kx1, ky1);
+  // packed = x | y << 16 | z << 32: ascending packed is ascending z within every column
+  std::sort(b.hit_order.begin(), b.hit_order.end(),
+            [&](uint32_t x, uint32_t y) { return b.hits[x].packed < b.hits[y].packed; });
+  const double q = tree_->getResolution() / 254.0;
+  const int gap = std::max(
+      1, static_cast<int>(std::ceil(config_.surface_min_gap_m / tree_->getResolution() - 1e-9)));
+  for (uint32_t i : b.hit_order) {
+    const HitAcc& h = b.hits[i];
+    const int kx = static_cast<int>(h.packed & 0xFFFF), ky = static_cast<int>((h.packed >> 16) & 0xFFFF);
+    const int z = static_cast<int>(h.packed >> 32);
+    ColumnHeight& c = heights_.at(kx - height_kx0_, ky - height_ky0_);
+    auto resetTop = [&] {
+      c.top_key = static_cast<uint16_t>(z);
+      c.top_mean = 0;
+      c.top_n = 0;
+      mergeMean(&c.top_mean, &c.top_n, h.dz_sum, h.points, q);
+    };
+    auto resetBottom = [&] {
+      c.bottom_key = static_cast<uint16_t>(z);
+      c.bottom_mean = 0;
+      c.bottom_n = 0;
+      mergeMean(&c.bottom_mean, &c.bottom_n, h.dz_sum, h.points, q);
+    };
+    if (!c.top_n && !c.bottom_n) {
+      resetTop();
+      resetBottom();
+      continue;
+    }
+    if (z < c.bottom_key - gap) {  // a new lowest run
+      resetTop();
+      resetBottom();
+      continue;
+    }
+    if (z < c.bottom_key) resetBottom();
+    else if (z == c.bottom_key) mergeMean(&c.bottom_mean, &c.bottom_n, h.dz_sum, h.points, q);
+    if (z == c.top_key) mergeMean(&c.top_mean, &c.top_n, h.dz_sum, h.points, q);
+    else if (z > c.top_key && z <= c.top_key + gap) resetTop();
+  }
 }
 
 // -------------------------------------------------------------------------------- surfaces
@@ -511,6 +627,15 @@ void VegetationMap::extractSurfacesKeys(int kx0, int ky0, int kx1, int ky1,
       p.y = cy;
       p.z = static_cast<float>(tree_->keyToCoord(static_cast<octomap::key_type>(zt)));
       p.depth = static_cast<float>((zt - zb + 1) * res);
+      if (const ColumnHeight* h = columnHeight(kx, ky)) {
+        const bool top = h->top_n && h->top_key == zt, bottom = h->bottom_n && h->bottom_key == zb;
+        const double q = res / 254.0;
+        const double top_z = top ? p.z + h->top_mean * q : p.z + 0.5 * res;
+        const double zb_c = tree_->keyToCoord(static_cast<octomap::key_type>(zb));
+        const double bottom_z = bottom ? zb_c + h->bottom_mean * q : zb_c - 0.5 * res;
+        if (top) p.surface_z = static_cast<float>(top_z);
+        if (top || bottom) p.height = static_cast<float>(std::max(0.0, top_z - bottom_z));
+      }
       const double l = std::min(std::max(ev + prior_log_odds_, lmin), lmax);
       p.p_vegetation = count ? static_cast<float>(1.0 / (1.0 + std::exp(-l))) : prior_f_;
       p.count = count;
@@ -542,7 +667,7 @@ int VegetationMap::drivablePatch(const SurfacePatch* patches, std::size_t n,
     return -1;
   }
   const SurfacePatch& g = patches[0];
-  bool obstacle = g.depth >= config_.obstacle_min_height_m - 1e-6;
+  bool obstacle = g.extent() >= config_.obstacle_min_height_m - 1e-6;
   if (n > 1) {
     const double res = tree_->getResolution();
     // bottom face of the next patch above minus the top face of this one
@@ -613,7 +738,7 @@ void VegetationMap::recomputeColumns(int kx0, int ky0, int kx1, int ky1) {
       const int ix = p.kx - layer_kx0_, iy = p.ky - layer_ky0_;
       layers_.vegetation.at(ix, iy) =
           p.count ? static_cast<int8_t>(std::lround(100.0 * p.p_vegetation)) : int8_t(-1);
-      layers_.elevation.at(ix, iy) = p.z;
+      layers_.elevation.at(ix, iy) = p.topZ();
       layers_.state.at(ix, iy) = static_cast<uint8_t>(st);
     }
     i = j;

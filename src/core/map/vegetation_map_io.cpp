@@ -181,6 +181,9 @@ bool VegetationMap::deserialize(const std::string& data, const std::string& name
   config_ = c;
   tree_.swap(tree);
   applyConfigToTree();
+  // The file holds no sub-voxel heights: the loaded columns use voxel centres until re-seen.
+  heights_ = Grid2D<ColumnHeight>();
+  height_kx0_ = height_ky0_ = 0;
   // The loaded tree keeps OctoMap's sensor model of this config, the file's clamps for data.
   rebuildLayers();
   ++stats_.loads;

@@ -397,6 +397,72 @@ TEST(VegetationMapLayers, CostVegetationStepsAndDirtyRegion) {
   EXPECT_EQ(sm.layers().cost.at(ix, iy), 100);
 }
 
+// A 12 cm kerb on 0.1 m voxels: the street (z = -0.01) falls into the voxel below 0, the kerb
+// top (z = 0.11) into the one above 0.1, so voxel centres read a 0.2 m step (> max_step 0.15)
+// and the face column (street, face, top) a 0.3 m run (>= obstacle_min_height 0.25). The
+// measured point heights read both as 12 cm; a 0.5 m box on the kerb stays lethal.
+TEST(VegetationMapLayers, SubVoxelHeightsKeepAKerbDrivableAndABoxLethal) {
+  VegetationMapConfig c;
+  ASSERT_NEAR(c.max_step_m, 0.15, 1e-9);
+  ASSERT_NEAR(c.obstacle_min_height_m, 0.25, 1e-9);
+  VegetationMap m(c);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> noise(-0.004f, 0.004f);
+  auto ground = [](float x) {
+    if (x >= 2.0f && x < 2.5f) return 0.61f;  // box top
+    return x >= 1.0f ? 0.11f : -0.01f;        // kerb at x = 1
+  };
+  for (int sweep = 0; sweep < 3; ++sweep) {
+    std::vector<Eigen::Vector3f> pts;
+    for (float x = 0.0125f; x < 3.0f; x += 0.025f)
+      for (float y = 0.0125f; y < 0.6f; y += 0.025f) pts.emplace_back(x, y, ground(x) + noise(rng));
+    for (float y = 0.0125f; y < 0.6f; y += 0.025f) {
+      for (float z = -0.01f; z < 0.11f; z += 0.02f) pts.emplace_back(1.01f, y, z);  // kerb face
+      for (float z = 0.11f; z < 0.61f; z += 0.02f) pts.emplace_back(2.01f, y, z);   // box face
+    }
+    m.insertSweep(lineSweep(pts), std::vector<float>(pts.size(), 0.1f),
+                  Eigen::Isometry3d::Identity());
+  }
+  m.updateLayers();
+  const MapLayers& L = m.layers();
+  int ix, iy;
+  auto cellAt = [&](double x) {
+    EXPECT_TRUE(L.cost.cellOf(x, 0.35, &ix, &iy));
+  };
+  cellAt(0.55);
+  EXPECT_NEAR(L.elevation.at(ix, iy), -0.01, 0.005);  // voxel centre: -0.05
+  EXPECT_EQ(L.cost.at(ix, iy), 0);                    // street, P(v) at the lower clamp
+  for (double x : {0.95, 1.05, 1.15, 1.55}) {         // street edge, face column, kerb top
+    cellAt(x);
+    EXPECT_EQ(L.state.at(ix, iy), static_cast<uint8_t>(ColumnState::Surface)) << x;
+    EXPECT_LT(L.cost.at(ix, iy), 100) << x;
+  }
+  cellAt(1.55);
+  EXPECT_NEAR(L.elevation.at(ix, iy), 0.11, 0.005);  // voxel centre: 0.15
+  std::vector<SurfacePatch> s;
+  m.extractSurfaces(1.01, 0.31, 1.09, 0.39, &s);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].depth, 0.3, 1e-5);  // three voxels ...
+  EXPECT_NEAR(s[0].height, 0.12, 0.01);  // ... of a 12 cm face
+  // The box: its face column is an obstacle, its top a lethal step up from the kerb.
+  cellAt(2.05);
+  EXPECT_EQ(L.state.at(ix, iy), static_cast<uint8_t>(ColumnState::Obstacle));
+  EXPECT_EQ(L.cost.at(ix, iy), 100);
+  cellAt(1.95);
+  EXPECT_EQ(L.cost.at(ix, iy), 100);  // kerb cell next to the box face
+  cellAt(2.25);
+  EXPECT_NEAR(L.elevation.at(ix, iy), 0.61, 0.005);
+  cellAt(2.45);
+  EXPECT_EQ(L.cost.at(ix, iy), 100);  // box top at its far edge: 0.5 m down to the kerb
+  // After a reload (the file holds no sub-voxel heights) the columns fall back to voxel
+  // centres: the kerb reads 0.2 m again until it is observed anew.
+  std::string err;
+  VegetationMap b{VegetationMapConfig()};
+  ASSERT_TRUE(b.deserialize(m.serialize(), "kerb", &err)) << err;
+  ASSERT_TRUE(b.layers().cost.cellOf(1.55, 0.35, &ix, &iy));
+  EXPECT_NEAR(b.layers().elevation.at(ix, iy), 0.15, 1e-5);
+}
+
 TEST(VegetationMapLayers, RayCastingClearsAVanishedObstacle) {
   VegetationMapConfig c;
   c.ray_casting = true;

@@ -7,7 +7,9 @@
 /// Save/load: the tree with its vegetation data plus metadata in one atomically written file.
 /// The nodelet and the offline tools (evaluate_map, bench_map) construct this same class.
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,10 +57,13 @@ struct VegetationMapConfig {
   /// separate surface patches (a table over grass); smaller gaps merge.
   double surface_min_gap_m = 0.2;
   /// [m] a patch whose vertical extent is at least this is an obstacle (wall, trunk, bush).
+  /// The extent is measured from the point heights where the column tracks them
+  /// (SurfacePatch::height), else counted in voxels.
   double obstacle_min_height_m = 0.25;
   /// [m] another surface less than this above the drivable one is an overhang: lethal.
   double robot_height_m = 1.0;
-  /// [m] a larger height difference to any of the 8 neighbours is a lethal step.
+  /// [m] a larger height difference to any of the 8 neighbours is a lethal step (between the
+  /// measured surface heights, SurfacePatch::topZ: sub-voxel, so a 12 cm kerb reads ~12 cm).
   double max_step_m = 0.15;
   /// Cost of a surface with P(v) = 1 (linear in P(v) from 0; lethal is 100).
   int vegetation_cost_max = 80;
@@ -95,9 +100,33 @@ struct SurfacePatch {
   float x = 0.f, y = 0.f;  ///< [m] column centre
   float z = 0.f;           ///< [m] top of the patch: centre of its highest voxel
   float depth = 0.f;       ///< [m] vertical extent (voxels * resolution)
+  /// [m] measured top surface: mean z of the points that fell into the top voxel (sub-voxel,
+  /// see ColumnHeight); NaN if not measured (then z is the best estimate).
+  float surface_z = std::numeric_limits<float>::quiet_NaN();
+  /// [m] measured vertical extent: surface_z minus the mean z of the points in the bottom
+  /// voxel (a voxel face stands in for an unmeasured end); NaN if neither end is measured.
+  float height = std::numeric_limits<float>::quiet_NaN();
   float p_vegetation = 0.5f;  ///< P(v) of the patch (eq. 12 over all its voxels' evidence)
   uint32_t count = 0;      ///< observations with vegetation evidence (0 = never classified)
   uint16_t kx = 0, ky = 0; ///< column as octree keys (x, y)
+
+  /// The surface height the layers use: measured if available, else the top voxel's centre.
+  float topZ() const { return std::isfinite(surface_z) ? surface_z : z; }
+  /// The extent the obstacle test uses: measured if available, else the voxel extent.
+  float extent() const { return std::isfinite(height) ? height : depth; }
+};
+
+/// Sub-voxel heights of one x/y column (8 bytes per 2D cell, not per voxel): the mean z of
+/// the points that fell into the top and into the bottom voxel of the column's lowest run, as
+/// tracked while sweeps are inserted. Voxel centres quantize a 12 cm kerb to 0.1 or 0.2 m
+/// (and a face column to a 0.3 m run); these means read it as ~12 cm. Means are offsets from
+/// the voxel centre in steps of resolution / 254; counts saturate at 255 (the mean then
+/// weighs history as 255 points). Not saved in map files: a loaded map falls back to voxel
+/// centres until a column is observed again.
+struct ColumnHeight {
+  uint16_t top_key = 0, bottom_key = 0;  ///< z keys of the tracked voxels
+  int8_t top_mean = 0, bottom_mean = 0;  ///< offsets from the voxel centre [resolution / 254]
+  uint8_t top_n = 0, bottom_n = 0;       ///< points behind the means (0 = nothing tracked)
 };
 
 /// What a column of the 2D layers holds (Grid2D<uint8_t> MapLayers::state).
@@ -110,7 +139,7 @@ enum class ColumnState : uint8_t {
 /// The 2D layers, all on one geometry (resolution = map resolution, origin on the voxel grid).
 struct MapLayers {
   Grid2D<int8_t> vegetation;  ///< 0..100 = P(v) of the drivable surface, -1 unknown / no evidence
-  Grid2D<float> elevation;    ///< [m] top of the drivable surface, NaN unknown
+  Grid2D<float> elevation;    ///< [m] top of the drivable surface (SurfacePatch::topZ), NaN unknown
   Grid2D<int8_t> cost;        ///< 0..99 vegetation cost, 100 lethal, -1 unknown
   Grid2D<uint8_t> state;      ///< ColumnState
 };
@@ -183,6 +212,10 @@ class VegetationMap {
   double priorLogOdds() const { return prior_log_odds_; }
   /// Bytes of the tree (OctoMap's memoryUsage) per leaf voxel.
   double bytesPerVoxel() const;
+  /// Bytes of the per-column sub-voxel heights (ColumnHeight grid over the mapped region).
+  std::size_t columnHeightBytes() const {
+    return heights_.data().size() * sizeof(ColumnHeight);
+  }
 
   /// Format version save() writes and load() accepts.
   static constexpr int kFormatVersion = 1;
@@ -196,6 +229,9 @@ class VegetationMap {
   void recomputeColumns(int kx0, int ky0, int kx1, int ky1);
   void recomputeCost(int kx0, int ky0, int kx1, int ky1);
   void ensureLayers(int kx0, int ky0, int kx1, int ky1);
+  void ensureHeights(int kx0, int ky0, int kx1, int ky1);
+  void updateHeights();
+  const ColumnHeight* columnHeight(int kx, int ky) const;
 
   VegetationMapConfig config_;
   VegetationMapStats stats_;
@@ -211,6 +247,9 @@ class VegetationMap {
   // Layers: cell (ix, iy) is key (layer_kx0_ + ix, layer_ky0_ + iy).
   MapLayers layers_;
   int layer_kx0_ = 0, layer_ky0_ = 0;
+  // Sub-voxel heights: cell (ix, iy) is key (height_kx0_ + ix, height_ky0_ + iy).
+  Grid2D<ColumnHeight> heights_;
+  int height_kx0_ = 0, height_ky0_ = 0;
 };
 
 }  // namespace vegetation_nav
