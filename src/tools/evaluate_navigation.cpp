@@ -16,10 +16,10 @@
 // (time_budget_s, wall time) and the map/plan cadences (--map-period, replan_period_s) are the
 // nodelets'.
 //
-// Settings: the nodelets' defaults (config/*.yaml). With them the map sees the lawn's 12 cm
-// kerb (0.1 m voxels: a 0.1 or 0.2 m step; with the grass on top a run >= 0.25 m) as lethal in
-// places, which fences the street: the foil may then keep to the street too. Drivable kerbs:
-// --set vegetation_map/max_step=0.3 --set vegetation_map/obstacle_min_height=0.5 (docs/planning.md).
+// Settings: the nodelets' defaults (config/*.yaml). The map measures the lawn's 12 cm kerb from
+// the point heights (sub-voxel column heights, docs/map.md), not from voxel centres (a 0.1 or
+// 0.2 m step, a face column >= 0.25 m), so the kerb is drivable (max_step 0.15) and the foil
+// can cross the lawn; only the vegetation cost keeps the weighted run on the street.
 //
 // The remission model (never trained on the navigation world): by default the Pioneer 2AT's
 // self-supervised model (vibration classifier on `vibration` seeds N+200, N+201, its labels on
@@ -144,6 +144,8 @@ class PerceptionSink : public sim::SimSink {
   double mapSeconds() const { return map_s_; }
 
  private:
+  Sweep mapped_;  ///< the sweep in the map frame, line by line
+
   void addLine(const PosedScan& line) {
     if (front_ && front_->addScan(line, &sweep_)) addSweep(sweep_);
   }
@@ -169,7 +171,33 @@ class PerceptionSink : public sim::SimSink {
     }
     const double t0 = wallNow();
     clf_.classify(sw, &p_, &rstats_);
-    if (map_.insertSweep(sw, p_, map_T_odom)) {
+    // odom is planar (wheel odometry): the robot's height, pitch and roll live in map -> odom,
+    // which changes within a 1 s sweep when a wheel climbs a kerb. One transform at the middle
+    // stamp puts the lines before and after it up to pitch x range too high or low (phantom
+    // steps around the robot); each line is therefore posed at its own stamp.
+    const bool organized = sw.beams > 0 && sw.rows.size() == sw.scans &&
+                           static_cast<std::size_t>(sw.scans) * sw.beams == sw.points.size();
+    if (organized) {
+      mapped_ = sw;
+      mapped_.frame_id = "map";
+      for (uint32_t r = 0; r < sw.scans; ++r) {
+        Eigen::Isometry3d T;
+        if (!mapTodom(sw.rows[r].stamp, &T)) T = map_T_odom;
+        const Eigen::Vector3f o = (T * Eigen::Vector3d(sw.rows[r].origin[0], sw.rows[r].origin[1],
+                                                       sw.rows[r].origin[2])).cast<float>();
+        for (int i = 0; i < 3; ++i) mapped_.rows[r].origin[i] = o[i];
+        for (uint32_t b = 0; b < sw.beams; ++b) {
+          SweepPoint& q = mapped_.at(r, b);
+          if (!std::isfinite(q.x)) continue;
+          const Eigen::Vector3d m = T * Eigen::Vector3d(q.x, q.y, q.z);
+          q.x = static_cast<float>(m.x());
+          q.y = static_cast<float>(m.y());
+          q.z = static_cast<float>(m.z());
+        }
+      }
+    }
+    if (organized ? map_.insertSweep(mapped_, p_, Eigen::Isometry3d::Identity())
+                  : map_.insertSweep(sw, p_, map_T_odom)) {
       map_.updateLayers();
       changed_ = true;
       ++sweeps_;

@@ -149,6 +149,8 @@ void VegetationMapConfig::visit(ConfigVisitor& v) {
           "[m] free space is cleared at most this far from the laser");
   v.field("surface_min_gap", &surface_min_gap_m, 0.0, 100.0,
           "[m] unoccupied gap that separates two surface patches of a column");
+  v.field("sub_voxel_heights", &sub_voxel_heights,
+          "step and obstacle tests on the points' mean heights per column, not voxel centres");
   v.field("obstacle_min_height", &obstacle_min_height_m, 0.0, 100.0,
           "[m] a drivable patch this tall is an obstacle");
   v.field("robot_height", &robot_height_m, 0.0, 100.0,
@@ -417,7 +419,7 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
     }
   }
 
-  updateHeights();
+  if (config_.sub_voxel_heights) updateHeights();
   // One update per voxel: hits (summed evidence), then cleared voxels that were not hit.
   b.updates.clear();
   b.updates.reserve(b.hits.size() + b.free_keys.size());

@@ -461,6 +461,20 @@ TEST(VegetationMapLayers, SubVoxelHeightsKeepAKerbDrivableAndABoxLethal) {
   ASSERT_TRUE(b.deserialize(m.serialize(), "kerb", &err)) << err;
   ASSERT_TRUE(b.layers().cost.cellOf(1.55, 0.35, &ix, &iy));
   EXPECT_NEAR(b.layers().elevation.at(ix, iy), 0.15, 1e-5);
+  // Voxel centres only (the map before issue 13): the face column is a 0.3 m obstacle.
+  VegetationMapConfig vc;
+  vc.sub_voxel_heights = false;
+  VegetationMap v(vc);
+  std::vector<Eigen::Vector3f> pts;
+  for (float y = 0.0125f; y < 0.6f; y += 0.025f) {
+    for (float x = 0.8125f; x < 1.3f; x += 0.025f) pts.emplace_back(x, y, ground(x));
+    for (float z = -0.01f; z < 0.11f; z += 0.02f) pts.emplace_back(1.01f, y, z);
+  }
+  v.insertSweep(lineSweep(pts), std::vector<float>(pts.size(), 0.1f), Eigen::Isometry3d::Identity());
+  v.updateLayers();
+  ASSERT_TRUE(v.layers().cost.cellOf(1.05, 0.35, &ix, &iy));
+  EXPECT_EQ(v.layers().state.at(ix, iy), static_cast<uint8_t>(ColumnState::Obstacle));
+  EXPECT_EQ(v.columnHeightBytes(), 0u);
 }
 
 TEST(VegetationMapLayers, RayCastingClearsAVanishedObstacle) {

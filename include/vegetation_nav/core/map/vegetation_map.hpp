@@ -56,6 +56,10 @@ struct VegetationMapConfig {
   /// [m] occupied runs in a column separated by at least this much unoccupied space are
   /// separate surface patches (a table over grass); smaller gaps merge.
   double surface_min_gap_m = 0.2;
+  /// Track per column the mean z of the points in the lowest run's top and bottom voxel
+  /// (ColumnHeight, 8 bytes per 2D cell) and use them for the step and obstacle tests instead
+  /// of voxel centres (a 12 cm kerb then reads ~12 cm, not 0.2 m).
+  bool sub_voxel_heights = true;
   /// [m] a patch whose vertical extent is at least this is an obstacle (wall, trunk, bush).
   /// The extent is measured from the point heights where the column tracks them
   /// (SurfacePatch::height), else counted in voxels.
