@@ -19,7 +19,9 @@
 // Settings: the nodelets' defaults (config/*.yaml). The map measures the lawn's 12 cm kerb from
 // the point heights (sub-voxel column heights, docs/map.md), not from voxel centres (a 0.1 or
 // 0.2 m step, a face column >= 0.25 m), so the kerb is drivable (max_step 0.15) and the foil
-// can cross the lawn; only the vegetation cost keeps the weighted run on the street.
+// can cross the lawn; only the vegetation cost keeps the weighted run on the street (which it
+// does not do reliably yet: docs/planning.md). Every sweep line is mapped with map -> odom at its
+// own stamp: odom is planar, and the attitude a kerb gives the robot changes within a sweep.
 //
 // The remission model (never trained on the navigation world): by default the Pioneer 2AT's
 // self-supervised model (vibration classifier on `vibration` seeds N+200, N+201, its labels on
