@@ -6,7 +6,6 @@
 // cost field and solves, so map updates are never blocked by a solve. vegetation_weight is
 // reconfigurable (cfg/GlobalPlannerReconfigure.cfg): the worker re-prepares the last grid with
 // it, and the Replanner replans at once if the current path got much worse.
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -22,6 +21,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <thread>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/GlobalPlannerReconfigureConfig.h"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
@@ -48,10 +48,8 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("none");
-    diag_->add("global_planner", this, &GlobalPlannerNodelet::diagnose);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
+    diag_.start(nh, pnh, getName(), "global_planner",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
     status_pub_ = nh.advertise<std_msgs::String>("planner_status", 1, true);
     if (!readParams(pnh, &config_, &config_error_)) {
       NODELET_ERROR("GlobalPlanner: not started, invalid parameters: %s", config_error_.c_str());
@@ -229,8 +227,8 @@ class GlobalPlannerNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber cost_sub_, goal_sub_;
   ros::Publisher path_pub_, status_pub_;
-  ros::Timer tick_timer_, diag_timer_;
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::Timer tick_timer_;
+  NodeletDiagnostics diag_;
   std::thread worker_;
   std::mutex inbox_mutex_;  ///< the inbox below (held for a pointer swap, never for work)
   std::condition_variable wake_;

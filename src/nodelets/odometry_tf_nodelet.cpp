@@ -3,7 +3,6 @@
 // a driver with its tf switched off, does not, and without it no scan has a pose. Refused
 // messages and repeated stamps (which tf2 would warn about on every message) are counted on
 // /diagnostics and reported, throttled.
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -14,6 +13,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <string>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/ros/odometry_tf.hpp"
 
 namespace vegetation_nav {
@@ -23,10 +23,8 @@ class OdometryTfNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("none");
-    diag_->add("odometry_tf", this, &OdometryTfNodelet::diagnose);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
+    diag_.start(nh, pnh, getName(), "odometry_tf",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
     broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
     // Not lazy: tf listeners never show up as subscribers of odom's output.
     sub_ = nh.subscribe("odom", 100, &OdometryTfNodelet::callback, this);
@@ -70,9 +68,8 @@ class OdometryTfNodelet : public nodelet::Nodelet {
     stat.add("odom_stamp_repeated", repeated_);
   }
 
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  NodeletDiagnostics diag_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> broadcaster_;
-  ros::Timer diag_timer_;
   ros::Subscriber sub_;
   std::mutex mutex_;
   ros::Time last_stamp_;

@@ -3,7 +3,6 @@
 // in the ROS-free planning::PathFollower; this file moves messages, tf and parameters. It
 // stops (zero twist) on lethal cells ahead, an empty or stale path, or a missing/old robot
 // pose, each counted with a throttled warning.
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/Twist.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -16,6 +15,7 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
 #include "vegetation_nav/ros/planner_diagnostics.hpp"
@@ -29,10 +29,8 @@ class PathFollowerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("none");
-    diag_->add("path_follower", this, &PathFollowerNodelet::diagnose);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
+    diag_.start(nh, pnh, getName(), "path_follower",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
     status_pub_ = nh.advertise<std_msgs::String>("follower_status", 1, true);
     if (!readParams(pnh, &config_, &config_error_)) {
       NODELET_ERROR("PathFollower: not started, invalid parameters: %s", config_error_.c_str());
@@ -173,8 +171,8 @@ class PathFollowerNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber path_sub_, cost_sub_;
   ros::Publisher cmd_pub_, status_pub_;
-  ros::Timer timer_, diag_timer_;
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  ros::Timer timer_;
+  NodeletDiagnostics diag_;
 };
 
 }  // namespace vegetation_nav

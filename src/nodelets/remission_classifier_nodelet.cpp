@@ -4,7 +4,6 @@
 // without publishing. max_range is reconfigurable (cfg/RemissionClassifierReconfigure.cfg):
 // the model is reloaded and its table rebuilt off the sweep callback, then swapped in. The
 // work is in the ROS-free RemissionClassifier.
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -17,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/RemissionClassifierReconfigureConfig.h"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
@@ -74,11 +74,8 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
           c.use_lut ? "lookup table" : "exact libsvm", c.max_range, coverage);
     }
 
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("none");
-    diag_->add("remission_classifier", this, &RemissionClassifierNodelet::diagnose);
-    diag_timer_ =
-        nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
+    diag_.start(nh, pnh, getName(), "remission_classifier",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
     auto connect = [this](const ros::SingleSubscriberPublisher&) { updateSubscription(); };
     pub_ = nh.advertise<sensor_msgs::PointCloud2>("classified", 2, connect, connect);
     updateSubscription();
@@ -173,8 +170,7 @@ class RemissionClassifierNodelet : public nodelet::Nodelet {
   ReconfigureServer<RemissionClassifierReconfigureConfig, RemissionClassifierNodeletConfig> reconfigure_;
   ros::Subscriber sub_;
   ros::Publisher pub_;
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::Timer diag_timer_;
+  NodeletDiagnostics diag_;
   Sweep sweep_;
   std::vector<float> p_;
   RemissionStats stats_;

@@ -2,7 +2,6 @@
 // sweep in the fixed frame (docs/sweep_assembler.md). The work is in the ROS-free ScanFrontEnd
 // / SweepAssembler, reached through TfScanFrontEnd (the ordered tf wait queue) exactly as
 // process_bag and label_bag reach it; this file only moves messages, tf and parameters.
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -17,6 +16,7 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/params.hpp"
 #include "vegetation_nav/ros/scan_diagnostics.hpp"
@@ -37,10 +37,8 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("none");
-    diag_->add("sweep_assembler", this, &SweepAssemblerNodelet::diagnose);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
+    diag_.start(nh, pnh, getName(), "sweep_assembler",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
     if (!readParams(pnh, &config_, &config_error_)) {
       NODELET_ERROR("SweepAssembler: not started, invalid parameters: %s", config_error_.c_str());
       return;
@@ -165,8 +163,7 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
   ros::Subscriber scan_sub_, joint_sub_;
   std::atomic<bool> subscribed_{false};
   ros::Publisher sweep_pub_, debug_pub_;
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::Timer diag_timer_;
+  NodeletDiagnostics diag_;
   ros::WallTimer drain_timer_;
   uint64_t last_problems_ = 0, last_sweep_points_ = 0;
   uint32_t sweep_seq_ = 0;

@@ -4,7 +4,6 @@
 // if ~model is set) and terrain_image (rgb8 in the paper's legend). The work is in the ROS-free
 // TraversabilityGrid / TerrainMlp (docs/traversability.md); tf goes through the ordered wait queue.
 // phi_m is reconfigurable (cfg/TraversabilityGridReconfigure.cfg); the cells are kept.
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -19,6 +18,7 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/TraversabilityGridReconfigureConfig.h"
 #include "vegetation_nav/core/traversability/grid_layer.hpp"
 #include "vegetation_nav/ros/conversions.hpp"
@@ -39,10 +39,8 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("none");
-    diag_->add("traversability_grid", this, &TraversabilityGridNodelet::diagnose);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
+    diag_.start(nh, pnh, getName(), "traversability_grid",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
     if (!readParams(pnh, &config_, &error_)) {
       NODELET_ERROR("TraversabilityGrid: not started, invalid parameters: %s", error_.c_str());
       return;
@@ -216,8 +214,7 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
   ros::Subscriber sub_;
   std::atomic<bool> subscribed_{false};
   ros::Publisher abs_pub_, rel_pub_, class_pub_, image_pub_;
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
-  ros::Timer diag_timer_;
+  NodeletDiagnostics diag_;
   ros::WallTimer drain_timer_;
   Sweep sweep_;
   GridLayer layer_, classes_;

@@ -4,7 +4,6 @@
 // (cubes blue -> green). Services ~save, ~reset; ~map_file is loaded at start and autosaved
 // every ~autosave_period s and at shutdown. Saving runs on a worker thread. The vegetation
 // clamps are reconfigurable (cfg/VegetationMapReconfigure.cfg); the map is kept.
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -17,6 +16,7 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/VegetationMapReconfigureConfig.h"
 #include "vegetation_nav/core/map/map_saver.hpp"
 #include "vegetation_nav/ros/map_diagnostics.hpp"
@@ -48,10 +48,8 @@ class VegetationMapNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("none");
-    diag_->add("vegetation_map", this, &VegetationMapNodelet::diagnose);
-    diag_timer_ = nh.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diag_->update(); });
+    diag_.start(nh, pnh, getName(), "vegetation_map",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
     if (!readParams(pnh, &config_, &error_)) {
       NODELET_ERROR("VegetationMap: not started, invalid parameters: %s", error_.c_str());
       return;
@@ -206,8 +204,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
   std::unique_ptr<MapPublishers> pubs_;
   ros::ServiceServer save_srv_, reset_srv_;
   ros::WallTimer drain_timer_, publish_timer_, autosave_timer_;
-  ros::Timer diag_timer_;
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  NodeletDiagnostics diag_;
   Sweep sweep_;
   std::vector<float> p_;
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();

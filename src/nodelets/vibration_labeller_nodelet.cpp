@@ -1,7 +1,6 @@
 // VibrationLabeller nodelet: imu/data + odom -> vibration windows -> SVM -> labels for the sweep
 // points the wheels rolled over (core: LabellingPipeline). Publishes `labels` and keeps the
 // training-set CSV up to date (whole file rewritten atomically, at most every flush_period).
-#include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -15,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "vegetation_nav/ros/nodelet_diagnostics.hpp"
 #include "vegetation_nav/core/vibration/labeller.hpp"
 #include "vegetation_nav/core/io/training_set.hpp"
 #include "vegetation_nav/core/vibration/vibration_classifier.hpp"
@@ -49,10 +49,6 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
     max_samples_ = c.max_samples;
     const bool append = c.append;
 
-    diag_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
-    diag_->setHardwareID("vibration_labeller");
-    diag_->add("labeller", this, &VibrationLabellerNodelet::diagnose);
-
     if (!params_ok) {
       error_ = "invalid parameters: " + why;
     } else if (model_path_.empty()) {
@@ -77,14 +73,16 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
                             ros::TransportHints().tcpNoDelay());
     odom_sub_ = nh.subscribe("odom", 200, &VibrationLabellerNodelet::onOdom, this);
     sweep_sub_ = nh.subscribe("sweep", 5, &VibrationLabellerNodelet::onSweep, this);
+    // Last: diagnose() reads the pipeline built above. Wall clock: it reports with /clock stopped.
+    diag_.start(nh, pnh, getName(), "labeller",
+                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); },
+                "vibration_labeller", true);
     if (flush_period_ > 0.0 && !csv_path_.empty())
       timer_ = nh.createWallTimer(ros::WallDuration(flush_period_),
                                   [this](const ros::WallTimerEvent&) {
                                     std::lock_guard<std::mutex> lock(mutex_);
                                     writeCsv();
                                   });
-    diag_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
-                                     [this](const ros::WallTimerEvent&) { diag_->update(); });
   }
 
   VibrationLabeller::Output sink() {
@@ -190,10 +188,10 @@ class VibrationLabellerNodelet : public nodelet::Nodelet {
 
   std::mutex mutex_;
   std::unique_ptr<LabellingPipeline> pipeline_;
-  std::unique_ptr<diagnostic_updater::Updater> diag_;
+  NodeletDiagnostics diag_;
   ros::Publisher pub_;
   ros::Subscriber imu_sub_, odom_sub_, sweep_sub_;
-  ros::WallTimer timer_, diag_timer_;
+  ros::WallTimer timer_;
   std::string model_path_, csv_path_, error_, csv_error_, odom_frame_, sweep_frame_;
   double flush_period_ = 5.0;
   std::size_t max_samples_ = 2000000;
