@@ -462,25 +462,39 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
   return true;
 }
 
+namespace {
+
+/// The key window [nx0, nx1] x [ny0, ny1] that holds keys [kx0, kx1] x [ky0, ky1] and, if
+/// `have`, the current window (origin cx0, cy0, size sx x sy); grown by a margin on each side
+/// so a growing map reallocates rarely, clipped to the 16-bit key range.
+void grownKeyWindow(int kx0, int ky0, int kx1, int ky1, bool have, int cx0, int cy0, int sx, int sy,
+                    int* nx0, int* ny0, int* nx1, int* ny1) {
+  constexpr int kMargin = 64;
+  *nx0 = kx0 - kMargin, *ny0 = ky0 - kMargin, *nx1 = kx1 + kMargin, *ny1 = ky1 + kMargin;
+  if (have) {
+    *nx0 = std::min(*nx0, cx0);
+    *ny0 = std::min(*ny0, cy0);
+    *nx1 = std::max(*nx1, cx0 + sx - 1);
+    *ny1 = std::max(*ny1, cy0 + sy - 1);
+  }
+  *nx0 = std::max(*nx0, 0);
+  *ny0 = std::max(*ny0, 0);
+  *nx1 = std::min(*nx1, 65535);
+  *ny1 = std::min(*ny1, 65535);
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------- sub-voxel heights
 
 void VegetationMap::ensureHeights(int kx0, int ky0, int kx1, int ky1) {
-  constexpr int kMargin = 64;  // as the layers: fewer reallocations while the map grows
   const int sx = heights_.sizeX(), sy = heights_.sizeY();
   if (!heights_.empty() && kx0 >= height_kx0_ && ky0 >= height_ky0_ && kx1 < height_kx0_ + sx &&
       ky1 < height_ky0_ + sy)
     return;
-  int nx0 = kx0 - kMargin, ny0 = ky0 - kMargin, nx1 = kx1 + kMargin, ny1 = ky1 + kMargin;
-  if (!heights_.empty()) {
-    nx0 = std::min(nx0, height_kx0_);
-    ny0 = std::min(ny0, height_ky0_);
-    nx1 = std::max(nx1, height_kx0_ + sx - 1);
-    ny1 = std::max(ny1, height_ky0_ + sy - 1);
-  }
-  nx0 = std::max(nx0, 0);
-  ny0 = std::max(ny0, 0);
-  nx1 = std::min(nx1, 65535);
-  ny1 = std::min(ny1, 65535);
+  int nx0, ny0, nx1, ny1;
+  grownKeyWindow(kx0, ky0, kx1, ky1, !heights_.empty(), height_kx0_, height_ky0_, sx, sy, &nx0, &ny0,
+                 &nx1, &ny1);
   const int w = nx1 - nx0 + 1, h = ny1 - ny0 + 1;
   if (heights_.empty()) {
     const double res = tree_->getResolution();
@@ -683,23 +697,14 @@ int VegetationMap::drivablePatch(const SurfacePatch* patches, std::size_t n,
 // ---------------------------------------------------------------------------------- layers
 
 void VegetationMap::ensureLayers(int kx0, int ky0, int kx1, int ky1) {
-  constexpr int kMargin = 64;  // cells added on each side when growing (fewer reallocations)
   const double res = tree_->getResolution();
   const int sx = layers_.vegetation.sizeX(), sy = layers_.vegetation.sizeY();
   if (!layers_.vegetation.empty() && kx0 >= layer_kx0_ && ky0 >= layer_ky0_ &&
       kx1 < layer_kx0_ + sx && ky1 < layer_ky0_ + sy)
     return;
-  int nx0 = kx0 - kMargin, ny0 = ky0 - kMargin, nx1 = kx1 + kMargin, ny1 = ky1 + kMargin;
-  if (!layers_.vegetation.empty()) {
-    nx0 = std::min(nx0, layer_kx0_);
-    ny0 = std::min(ny0, layer_ky0_);
-    nx1 = std::max(nx1, layer_kx0_ + sx - 1);
-    ny1 = std::max(ny1, layer_ky0_ + sy - 1);
-  }
-  nx0 = std::max(nx0, 0);
-  ny0 = std::max(ny0, 0);
-  nx1 = std::min(nx1, 65535);
-  ny1 = std::min(ny1, 65535);
+  int nx0, ny0, nx1, ny1;
+  grownKeyWindow(kx0, ky0, kx1, ky1, !layers_.vegetation.empty(), layer_kx0_, layer_ky0_, sx, sy,
+                 &nx0, &ny0, &nx1, &ny1);
   const int w = nx1 - nx0 + 1, h = ny1 - ny0 + 1;
   if (layers_.vegetation.empty()) {
     const double ox = (nx0 - 32768) * res, oy = (ny0 - 32768) * res;
