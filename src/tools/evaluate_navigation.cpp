@@ -40,6 +40,7 @@
 #include "vegetation_nav/core/datasets/remission_model.hpp"
 #include "vegetation_nav/core/datasets/sim_scan_poser.hpp"
 #include "vegetation_nav/core/evaluation/driven_path.hpp"
+#include "vegetation_nav/core/map/grid_files.hpp"
 #include "vegetation_nav/core/map/vegetation_map.hpp"
 #include "vegetation_nav/core/planning/grid_planner.hpp"
 #include "vegetation_nav/core/planning/path_follower.hpp"
@@ -69,6 +70,7 @@ void usage(FILE* f) {
       "                        model on --train-seeds / --vibration-seeds\n"
       "  --train-seeds A,B     training-scenario drives labelled by vibration (default N+100,N+101)\n"
       "  --vibration-seeds A,B vibration tracks for the IMU classifier (default N+200,N+201)\n"
+      "  --train-platform P    the robot of those tracks and drives (default pioneer2at)\n"
       "  --save-model PREFIX   write the trained model\n"
       "  --weight W            vegetation weight of the run (default: the planner's, 10)\n"
       "  --no-foil             skip the foil run (vegetation weight 0)\n"
@@ -81,6 +83,7 @@ void usage(FILE* f) {
       "                        sweep_assembler/..., remission_classifier/...\n"
       "  --config FILE         the same as a key: value file\n"
       "  --threads N           SVM training threads (default 2)\n"
+      "  --out-dir D           write D/run_map.png and D/foil_map.png (final map and paths)\n"
       "  --quiet               less progress on stderr\n");
 }
 
@@ -234,6 +237,9 @@ struct RunOptions {
   double goal_tolerance_m = 1.0;
   double control_dt_s = 0.05;  ///< the follower nodelet's control_rate_hz 20
   bool quiet = false;
+  /// non-empty: each run writes <out_dir>/<file_tag>_map.png (the final vegetation layer,
+  /// obstacles dark, the driven path red, the last plan yellow)
+  std::string out_dir, file_tag = "run";
 };
 
 struct RunResult {
@@ -268,6 +274,7 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
   PathFollower follower(opt.follower);
   replanner.setGoal(goal);
   DrivenPath driven;
+  std::vector<std::pair<double, double>> driven_xy, last_plan;
   CostGrid grid;  // the planner's current grid (also the follower's stop check)
   bool have_grid = false;
   double next_map = 0.0, last_progress_t = 0.0, last_report = -1e9;
@@ -282,6 +289,7 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
     }
     const sim::LiveState truth = live.truth();
     driven.add(truth.x, truth.y);
+    if (!opt.out_dir.empty()) driven_xy.emplace_back(truth.x, truth.y);
     Pose2 robot;
     const bool have_pose = sink.robotPose(&robot);
     // the VegetationMap nodelet publishes its cost grid every publish_period_s
@@ -313,6 +321,10 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
       const ReplanOutcome o = replanner.plan(robot, t);
       r->plan_wall_s += wallNow() - p0;
       if (o.publish) follower.setPath(o.path);
+      if (o.publish && !opt.out_dir.empty()) {
+        last_plan.clear();
+        for (const auto& q : o.path) last_plan.emplace_back(q.x, q.y);
+      }
       if (o.path_changed && !o.path.empty()) ++r->path_changes;
       if (o.status != last_status && !opt.quiet)
         std::fprintf(stderr, "%s: t %.1f s: planner %s (%s): %s\n", label.c_str(), t,
@@ -356,6 +368,17 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
                followStateName(k.state) + ")";
       break;
     }
+  }
+  if (!opt.out_dir.empty() && !map.layers().vegetation.empty()) {
+    const int scale = 2;
+    Image img = vegetationPicture(map.layers().vegetation, map.layers().cost, scale);
+    const uint8_t red[3] = {220, 30, 30}, yellow[3] = {250, 210, 0};
+    drawPath(&img, map.layers().vegetation, scale, last_plan, yellow, 1);
+    drawPath(&img, map.layers().vegetation, scale, driven_xy, red, 2);
+    std::string why;
+    const std::string png = opt.out_dir + "/" + opt.file_tag + "_map.png";
+    if (!writePng(png, img, &why))
+      std::fprintf(stderr, "%s: cannot write %s: %s\n", label.c_str(), png.c_str(), why.c_str());
   }
   const sim::LiveState truth = live.truth();
   r->final_distance_m = std::hypot(truth.x - goal.x, truth.y - goal.y);
@@ -420,6 +443,7 @@ int main(int argc, char** argv) {
   RunOptions opt;
   std::string model_in, save_model;
   std::vector<uint64_t> train_seeds, vibration_seeds;
+  std::string train_platform = "pioneer2at";
   tools::ConfigValues config_values;
   double weight = -1.0;
   bool foil = true;
@@ -437,6 +461,8 @@ int main(int argc, char** argv) {
       train_seeds = seedList(next());
     else if (a == "--vibration-seeds")
       vibration_seeds = seedList(next());
+    else if (a == "--train-platform")
+      train_platform = next();
     else if (a == "--weight")
       weight = tools::argDouble(next());
     else if (a == "--no-foil")
@@ -451,6 +477,8 @@ int main(int argc, char** argv) {
       opt.goal_tolerance_m = tools::argDouble(next());
     else if (a == "--threads")
       threads = tools::argInt(next());
+    else if (a == "--out-dir")
+      opt.out_dir = next();
     else if (a == "--quiet")
       opt.quiet = true;
     else if (tools::configArg(argc, argv, &i, &config_values))
@@ -519,6 +547,7 @@ int main(int argc, char** argv) {
     SelfSupervisedRemissionConfig ssc;
     ssc.vibration_seeds = vibration_seeds;
     ssc.training_seeds = train_seeds;
+    ssc.platform = train_platform;
     ssc.assembler = opt.front.assembler;
     ssc.max_range = rc.max_range;
     ssc.threads = threads;
@@ -544,7 +573,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "evaluate_navigation: %s\n", err.c_str());
       return 1;
     }
-    model_desc = "pioneer2at_self_supervised";
+    model_desc = train_platform + "_self_supervised";
     if (!save_model.empty() &&
         !model.svm->save(save_model,
                          RemissionClassifier::modelMetadata("lms291", model_desc, rc.max_range,
@@ -603,6 +632,7 @@ int main(int argc, char** argv) {
   if (foil) {
     RunOptions f = opt;
     f.replanner.planner.cost.vegetation_weight = 0.0;
+    f.file_tag = "foil";
     if (!runClosedLoop(f, clf, "foil w=0", &foil_run, &err)) {
       std::fprintf(stderr, "evaluate_navigation: foil: %s\n", err.c_str());
       return 1;

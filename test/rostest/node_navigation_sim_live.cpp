@@ -16,6 +16,7 @@
 #include <ros/ros.h>
 #include <std_msgs/String.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -72,6 +73,8 @@ TEST(NavigationSimLive, ReachesTheGoalInClosedLoopWithNoPriorMap) {
   int timeout = 150;
   pnh.getParam("seed", seed);
   pnh.getParam("timeout_s", timeout);
+  double wall_cap_s = 150.0;
+  pnh.getParam("wall_cap_s", wall_cap_s);
   sim::Scenario sc;
   std::string why;
   ASSERT_TRUE(sim::buildScenario("navigation", seed, 0.05, 0.0, &sc, &why)) << why;
@@ -124,7 +127,17 @@ TEST(NavigationSimLive, ReachesTheGoalInClosedLoopWithNoPriorMap) {
   ASSERT_TRUE(waitFor([] { return !g_truth.empty(); }, 30.0)) << "sim_live is not running";
   const size_t truth0 = [] { std::lock_guard<std::mutex> l(g_mutex); return g_truth.size(); }();
 
-  const bool reached = waitFor([] { return contains(g_follower, "goal_reached"); }, double(timeout));
+  // timeout_s counts sim time (the truth poses' stamps): on a loaded machine sim_live falls
+  // behind its rate and a wall-clock budget failed with the robot still driving. The wall cap
+  // only ends a stalled simulator before rostest's time-limit.
+  const double sim0 = [] { std::lock_guard<std::mutex> l(g_mutex); return g_truth.back().header.stamp.toSec(); }();
+  const bool reached = waitFor(
+      [&] {
+        return contains(g_follower, "goal_reached") ||
+               g_truth.back().header.stamp.toSec() - sim0 > double(timeout);
+      },
+      std::max(double(timeout), wall_cap_s)) &&
+      contains(g_follower, "goal_reached");
   std::lock_guard<std::mutex> lock(g_mutex);
   ASSERT_FALSE(g_truth.empty());
   const auto& end = g_truth.back().pose.position;
@@ -133,7 +146,8 @@ TEST(NavigationSimLive, ReachesTheGoalInClosedLoopWithNoPriorMap) {
     driven.add(g_truth[k].pose.position.x, g_truth[k].pose.position.y);
   const DrivenPathScore s = driven.score(sc.world);
   ASSERT_TRUE(reached) << "the goal (" << goal->x << ", " << goal->y << ") was not reached; robot at ("
-                       << end.x << ", " << end.y << ") after " << s.length_m << " m";
+                       << end.x << ", " << end.y << ") after " << s.length_m << " m and "
+                       << g_truth.back().header.stamp.toSec() - sim0 << " s sim time";
   EXPECT_LT(std::hypot(end.x - goal->x, end.y - goal->y), 1.0);
   EXPECT_TRUE(contains(g_planner, "solved"));
   EXPECT_GE(g_cost_grids.load(), 3);

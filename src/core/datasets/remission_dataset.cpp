@@ -99,6 +99,7 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
   sim::SimConfig sc;
   sc.scenario = config.scenario;
   sc.seed = config.seed;
+  sc.platform = config.platform;
   sc.duration = config.duration;
   sim::Simulator simulator(sc);
   if (!simulator.init(err)) return false;

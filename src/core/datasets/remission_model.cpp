@@ -42,12 +42,14 @@ bool selfSupervisedRemissionSet(const SelfSupervisedRemissionConfig& config,
   if (log)
     log("self-supervised remission set: vibration classifier on vibration seeds " +
         seedList(config.vibration_seeds) + ", labels on " + config.training_scenario + " seeds " +
-        seedList(config.training_seeds));
+        seedList(config.training_seeds) +
+        (config.platform.empty() ? std::string() : ", platform " + config.platform));
   SvmTrainConfig vc;
   vc.log2_step = 2;
   vc.threads = config.threads;
   std::shared_ptr<const VibrationClassifier> vib(
-      trainSimulatedVibrationClassifier(config.vibration_seeds, "", vc, nullptr, err));
+      trainSimulatedVibrationClassifier(config.vibration_seeds, "", vc, nullptr, err,
+                                        config.platform));
   if (!vib) {
     if (err) *err = "vibration classifier: " + *err;
     return false;
@@ -57,6 +59,7 @@ bool selfSupervisedRemissionSet(const SelfSupervisedRemissionConfig& config,
     SelfSupervisedSetConfig c;
     c.sim.scenario = config.training_scenario;
     c.sim.seed = s;
+    c.sim.platform = config.platform;
     c.sim.assembler = config.assembler;
     c.labeller.max_range = config.max_range;
     if (!simulateSelfSupervisedSet(c, vib, &ss, nullptr, err)) {

@@ -87,7 +87,8 @@ bool simulateSelfSupervisedSet(const SelfSupervisedSetConfig& config,
 
 std::unique_ptr<VibrationClassifier> trainSimulatedVibrationClassifier(
     const std::vector<uint64_t>& seeds, const std::string& feature_config,
-    const SvmTrainConfig& svm, const SvmClassifier::Progress& progress, std::string* err) {
+    const SvmTrainConfig& svm, const SvmClassifier::Progress& progress, std::string* err,
+    const std::string& platform) {
   VibrationFeatureConfig f;
   if (!f.load(findPackageFile(feature_config.empty() ? "config/vibration_paper.yaml"
                                                      : feature_config),
@@ -95,7 +96,7 @@ std::unique_ptr<VibrationClassifier> trainSimulatedVibrationClassifier(
     return nullptr;
   VibrationDataset d;
   for (uint64_t s : seeds)
-    if (!simulateVibrationDataset("vibration", s, f, &d, nullptr, err)) return nullptr;
+    if (!simulateVibrationDataset("vibration", s, f, &d, nullptr, err, platform)) return nullptr;
   return VibrationClassifier::train(f, d.X, d.y, svm, progress, err);
 }
 

@@ -85,11 +85,12 @@ class DatasetSink : public sim::SimSink {
 bool simulateVibrationDataset(const std::string& scenario, std::uint64_t seed,
                               const VibrationFeatureConfig& features, VibrationDataset* out,
                               const std::function<void(double, double)>& progress,
-                              std::string* err) {
+                              std::string* err, const std::string& platform) {
   if (!features.validate(err)) return false;
   sim::SimConfig cfg;
   cfg.scenario = scenario;
   cfg.seed = seed;
+  cfg.platform = platform;
   cfg.laser = false;
   sim::Simulator simulator(cfg);
   DatasetSink sink(features, seed, out);

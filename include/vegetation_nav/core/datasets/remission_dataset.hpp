@@ -19,6 +19,7 @@ namespace vegetation_nav {
 struct SimSweepConfig {
   std::string scenario = "training";
   uint64_t seed = 1;
+  std::string platform;            ///< a PlatformConfig name; empty = the scenario's
   double duration = 0.0;           ///< [s] 0 = the whole scenario
   std::size_t max_sweeps = 0;      ///< stop handing out sweeps after this many (0 = all)
   SweepAssemblerConfig assembler;  ///< the scan front end's assembler settings

@@ -41,6 +41,10 @@ struct SelfSupervisedRemissionConfig {
   std::vector<uint64_t> vibration_seeds;  ///< `vibration` scenario seeds: the IMU classifier
   std::vector<uint64_t> training_seeds;   ///< Pioneer drives labelled by it
   std::string training_scenario = "training";
+  /// The robot of the vibration tracks and the training drives (a PlatformConfig name; empty =
+  /// the scenarios' Pioneer 2AT). The robot that navigates should learn on its own geometry:
+  /// the model's coverage (range x incidence) follows the laser's mount.
+  std::string platform;
   SweepAssemblerConfig assembler;         ///< the scan front end's settings on those drives
   double max_range = 5.0;                 ///< [m] farther samples are not kept
   int threads = 2;                        ///< vibration SVM grid search threads

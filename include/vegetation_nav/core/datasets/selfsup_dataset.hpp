@@ -49,9 +49,11 @@ bool simulateSelfSupervisedSet(const SelfSupervisedSetConfig& config,
 
 /// A vibration classifier trained on the simulator's street-only / vegetation-only tracks
 /// (scenario `vibration`) of the given seeds, with the features of `feature_config` (a path;
-/// empty = the package's config/vibration_paper.yaml). progress gets grid points.
+/// empty = the package's config/vibration_paper.yaml). progress gets grid points. `platform`:
+/// the robot that drives the tracks (a PlatformConfig name; empty = the scenario's Pioneer).
 std::unique_ptr<VibrationClassifier> trainSimulatedVibrationClassifier(
     const std::vector<uint64_t>& seeds, const std::string& feature_config,
-    const SvmTrainConfig& svm, const SvmClassifier::Progress& progress, std::string* err);
+    const SvmTrainConfig& svm, const SvmClassifier::Progress& progress, std::string* err,
+    const std::string& platform = std::string());
 
 }  // namespace vegetation_nav

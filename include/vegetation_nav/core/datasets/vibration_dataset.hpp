@@ -34,10 +34,11 @@ inline VibrationImuSample toImuSample(const sim::SimImu& m) {
 }
 
 /// Simulates `scenario` with `seed` (laser off) and appends its windows to *out.
-/// progress(sim_t, total) about once per simulated second (may be empty).
+/// progress(sim_t, total) about once per simulated second (may be empty). `platform`: a
+/// PlatformConfig name (its wheelbase shapes the vibration); empty = the scenario's.
 bool simulateVibrationDataset(const std::string& scenario, std::uint64_t seed,
                               const VibrationFeatureConfig& features, VibrationDataset* out,
                               const std::function<void(double, double)>& progress,
-                              std::string* err);
+                              std::string* err, const std::string& platform = std::string());
 
 }  // namespace vegetation_nav
