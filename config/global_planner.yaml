@@ -8,6 +8,7 @@ vegetation_weight: 10  # extra cost per metre on vegetation cost 1, in metres (1
 unknown_cost: 0.5  # extra cost per metre over unknown cells (small = optimistic exploration; < vegetation_weight) [0, 1e+06]
 robot_radius_m: 0.4  # [m] lethal cells are grown by this radius [0, 10]
 vegetation_inflation_m: 0  # [m] vegetation cost max-filtered over this radius (0 = off) [0, 10]
+unknown_vegetation_reach_m: 2  # [m] unknown cells this close to known vegetation cost as much as it (0 = off) [0, 10]
 time_budget_s: 1  # [s] OMPL's time per solve [0, 3600]
 goal_tolerance_m: 0.05  # [m] OMPL goal region [0, 10]
 range_m: 0  # [m] RRT* steering range (0 = OMPL's default) [0, 1e+06]

@@ -19,24 +19,32 @@
 // Settings: the nodelets' defaults (config/*.yaml). The map measures the lawn's 12 cm kerb from
 // the point heights (sub-voxel column heights, docs/map.md), not from voxel centres (a 0.1 or
 // 0.2 m step, a face column >= 0.25 m), so the kerb is drivable (max_step 0.15) and the foil
-// can cross the lawn; only the vegetation cost keeps the weighted run on the street (which it
-// does not do reliably yet: docs/planning.md). Every sweep line is mapped with map -> odom at its
-// own stamp: odom is planar, and the attitude a kerb gives the robot changes within a sweep.
+// can cross the lawn; only the vegetation cost keeps the weighted run on the street, with the
+// planner's unknown_vegetation_reach_m carrying a seen lawn edge into the unseen (the fixed
+// laser sees ~2 m ahead). Every sweep line is mapped with map -> odom at its own stamp, once
+// the localization covers the sweep's last line (as the nodelet's tf wait queue holds a
+// cloud): odom is planar, and the attitude a kerb gives the robot changes within a sweep.
+// Lines whose map -> odom tilts faster than --max-attitude-rate (a wheel on a kerb between two
+// 10 Hz localization samples) are not mapped.
 //
-// The remission model (never trained on the navigation world): by default the Pioneer 2AT's
-// self-supervised model (vibration classifier on `vibration` seeds N+200, N+201, its labels on
-// `training` drives N+100, N+101; the paper's Sec. V chain, no simulator truth in the labels),
-// as evaluate_map --model-from pioneer trains it; or --model PREFIX.
+// The remission model (never trained on the navigation world): by default the navigation
+// robot's own self-supervised model (the Powerbot's; vibration classifier on `vibration` seeds
+// N+200, N+201, its labels on `training` drives N+100, N+101, both driven by that platform; the
+// paper's Sec. V chain, no simulator truth in the labels); --train-platform pioneer2at trains
+// the Pioneer's as evaluate_map --model-from pioneer does (its coverage in range x incidence
+// leaves half of the Powerbot's points unclassified); or --model PREFIX.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "tool_args.hpp"
+#include "vegetation_nav/core/datasets/pose_history.hpp"
 #include "vegetation_nav/core/datasets/remission_model.hpp"
 #include "vegetation_nav/core/datasets/sim_scan_poser.hpp"
 #include "vegetation_nav/core/evaluation/driven_path.hpp"
@@ -66,11 +74,12 @@ void usage(FILE* f) {
       f,
       "usage: evaluate_navigation [--seed N] [options]\n"
       "  --seed N              navigation world (default 1)\n"
-      "  --model PREFIX        remission model; default: train the Pioneer's self-supervised\n"
-      "                        model on --train-seeds / --vibration-seeds\n"
+      "  --model PREFIX        remission model; default: train a self-supervised model on\n"
+      "                        --train-seeds / --vibration-seeds\n"
       "  --train-seeds A,B     training-scenario drives labelled by vibration (default N+100,N+101)\n"
       "  --vibration-seeds A,B vibration tracks for the IMU classifier (default N+200,N+201)\n"
-      "  --train-platform P    the robot of those tracks and drives (default pioneer2at)\n"
+      "  --train-platform P    the robot of those tracks and drives (default: the navigation\n"
+      "                        robot's, powerbot; pioneer2at = the paper's learning robot)\n"
       "  --save-model PREFIX   write the trained model\n"
       "  --weight W            vegetation weight of the run (default: the planner's, 10)\n"
       "  --no-foil             skip the foil run (vegetation weight 0)\n"
@@ -83,7 +92,10 @@ void usage(FILE* f) {
       "                        sweep_assembler/..., remission_classifier/...\n"
       "  --config FILE         the same as a key: value file\n"
       "  --threads N           SVM training threads (default 2)\n"
+      "  --max-attitude-rate R [deg/s] do not map scan lines while map -> odom tilts faster\n"
+      "                        (default 10; 0 = map all)\n"
       "  --out-dir D           write D/run_map.png and D/foil_map.png (final map and paths)\n"
+      "  --snapshot-period S   [s] with --out-dir: also the map 15 m around the robot every S\n"
       "  --quiet               less progress on stderr\n");
 }
 
@@ -107,8 +119,10 @@ Pose2 toPose2(const Eigen::Isometry3d& T) {
 /// thread inside runUntil().
 class PerceptionSink : public sim::SimSink {
  public:
-  PerceptionSink(const ScanFrontEndConfig& front, const RemissionClassifier& clf, VegetationMap& map)
-      : front_config_(front),
+  PerceptionSink(const ScanFrontEndConfig& front, const RemissionClassifier& clf, VegetationMap& map,
+                 double max_attitude_rate_deg_s)
+      : max_attitude_rate_(max_attitude_rate_deg_s),
+        front_config_(front),
         clf_(clf),
         map_(map),
         poser_([this](const PosedScan& line, const sim::SimScan&) { addLine(line); }) {}
@@ -127,18 +141,19 @@ class PerceptionSink : public sim::SimSink {
   void onJoint(const sim::SimJoint& j) override { poser_.onJoint(j); }
   void onScan(const sim::SimScan& s) override { poser_.onScan(s); }
   void onLocalization(const sim::SimLocalization& l) override {
-    loc_.push_back(l);
-    while (loc_.size() > 2 && loc_[1].stamp < l.stamp - 10.0) loc_.pop_front();
+    loc_.add(l.stamp, l.map_T_odom);
+    drainPending();
   }
 
   /// map <- base_link now (latest localization times latest odometry), as a tf lookup at the
   /// latest time gives it.
   bool robotPose(Pose2* out) const {
     if (!have_odom_ || loc_.empty()) return false;
-    *out = toPose2(loc_.back().map_T_odom * odom_.odom_T_base);
+    *out = toPose2(loc_.newest() * odom_.odom_T_base);
     return true;
   }
   uint64_t sweeps() const { return sweeps_; }
+  uint64_t linesGated() const { return lines_gated_; }
   uint64_t sweepsWithoutPose() const { return sweeps_no_pose_; }
   bool takeChanged() {
     const bool c = changed_;
@@ -152,20 +167,28 @@ class PerceptionSink : public sim::SimSink {
   Sweep mapped_;  ///< the sweep in the map frame, line by line
 
   void addLine(const PosedScan& line) {
-    if (front_ && front_->addScan(line, &sweep_)) addSweep(sweep_);
-  }
-  bool mapTodom(double t, Eigen::Isometry3d* out) const {
-    if (loc_.empty() || t > loc_.back().stamp + 1.0) return false;  // tf would wait: not yet
-    std::size_t k = 0;
-    while (k < loc_.size() && loc_[k].stamp < t) ++k;
-    if (k == 0 || k == loc_.size()) {
-      *out = (k == 0 ? loc_.front() : loc_.back()).map_T_odom;
-      return true;
+    if (front_ && front_->addScan(line, &sweep_)) {
+      pending_.push_back(sweep_);
+      drainPending();
     }
-    const auto& a = loc_[k - 1];
-    const auto& b = loc_[k];
-    *out = interpolatePose(a.map_T_odom, b.map_T_odom,
-                           b.stamp > a.stamp ? (t - a.stamp) / (b.stamp - a.stamp) : 1.0);
+  }
+  /// A sweep waits until map -> odom covers its last line, as the nodelet's tf wait queue
+  /// holds it: the newest localization sample is up to 0.1 s old, and posing the last lines
+  /// with it while a wheel climbs a kerb lifted whole lines by ~0.2 m (phantom walls).
+  void drainPending() {
+    while (!pending_.empty()) {
+      const Sweep& sw = pending_.front();
+      const double last = sw.rows.empty() ? sw.stamp_end : std::max(sw.stamp_end, sw.rows.back().stamp);
+      if (loc_.empty() || loc_.newestStamp() < last) return;
+      addSweep(sw);
+      pending_.pop_front();
+    }
+  }
+  bool mapTodom(double t, Eigen::Isometry3d* out, double* rate_deg_s = nullptr) const {
+    PoseLookup l;
+    if (!loc_.lookup(t, &l)) return false;  // tf would wait: not yet
+    *out = l.pose;
+    if (rate_deg_s) *rate_deg_s = l.attitude_rate_deg_s;
     return true;
   }
   void addSweep(const Sweep& sw) {
@@ -187,12 +210,18 @@ class PerceptionSink : public sim::SimSink {
       mapped_.frame_id = "map";
       for (uint32_t r = 0; r < sw.scans; ++r) {
         Eigen::Isometry3d T;
-        if (!mapTodom(sw.rows[r].stamp, &T)) T = map_T_odom;
+        double rate = 0.0;
+        if (!mapTodom(sw.rows[r].stamp, &T, &rate)) T = map_T_odom;
+        // A wheel on a kerb tilts the robot within one localization period: the line's
+        // interpolated attitude is then off by degrees, its far points by decimetres.
+        const bool gated = max_attitude_rate_ > 0 && rate > max_attitude_rate_;
+        if (gated) ++lines_gated_;
         const Eigen::Vector3f o = (T * Eigen::Vector3d(sw.rows[r].origin[0], sw.rows[r].origin[1],
                                                        sw.rows[r].origin[2])).cast<float>();
         for (int i = 0; i < 3; ++i) mapped_.rows[r].origin[i] = o[i];
         for (uint32_t b = 0; b < sw.beams; ++b) {
           SweepPoint& q = mapped_.at(r, b);
+          if (gated) q.x = q.y = q.z = std::numeric_limits<float>::quiet_NaN();
           if (!std::isfinite(q.x)) continue;
           const Eigen::Vector3d m = T * Eigen::Vector3d(q.x, q.y, q.z);
           q.x = static_cast<float>(m.x());
@@ -210,15 +239,18 @@ class PerceptionSink : public sim::SimSink {
     map_s_ += wallNow() - t0;
   }
 
+  double max_attitude_rate_;
+  uint64_t lines_gated_ = 0;
   ScanFrontEndConfig front_config_;
   const RemissionClassifier& clf_;
   VegetationMap& map_;
   SimScanPoser poser_;
   std::unique_ptr<ScanFrontEnd> front_;
   Sweep sweep_;
+  std::deque<Sweep> pending_;  ///< sweeps waiting for localization past their last line
   std::vector<float> p_;
   RemissionStats rstats_;
-  std::deque<sim::SimLocalization> loc_;
+  PoseHistory loc_;  ///< map -> odom
   sim::SimOdom odom_;
   bool have_odom_ = false, changed_ = false;
   uint64_t sweeps_ = 0, sweeps_no_pose_ = 0;
@@ -235,18 +267,47 @@ struct RunOptions {
   double map_period_s = 1.0;
   double window_margin_m = 15.0;
   double goal_tolerance_m = 1.0;
+  /// [deg/s] scan lines whose map -> odom attitude changes faster are not mapped (0 = all)
+  double max_attitude_rate_deg_s = 10.0;
   double control_dt_s = 0.05;  ///< the follower nodelet's control_rate_hz 20
   bool quiet = false;
   /// non-empty: each run writes <out_dir>/<file_tag>_map.png (the final vegetation layer,
   /// obstacles dark, the driven path red, the last plan yellow)
   std::string out_dir, file_tag = "run";
+  /// [s] with out_dir: also <file_tag>_t<sim s>.png every this often, 30 m around the robot
+  double snapshot_period_s = 0.0;
 };
+
+/// `g` cut to the cells within `r` of (x, y) (-1 outside it): snapshots of the map around the robot.
+Grid2D<int8_t> around(const Grid2D<int8_t>& g, double x, double y, double r) {
+  const double res = g.resolution();
+  const int n = static_cast<int>(std::ceil(2 * r / res));
+  const int ix0 = static_cast<int>(std::floor((x - r - g.originX()) / res));
+  const int iy0 = static_cast<int>(std::floor((y - r - g.originY()) / res));
+  Grid2D<int8_t> out(g.originX() + ix0 * res, g.originY() + iy0 * res, res, n, n, -1);
+  for (int iy = 0; iy < n; ++iy)
+    for (int ix = 0; ix < n; ++ix) out.at(ix, iy) = g.get(ix0 + ix, iy0 + iy);
+  return out;
+}
+
+void writeMapPicture(const std::string& png, const Grid2D<int8_t>& veg, const Grid2D<int8_t>& cost,
+                     int scale, const std::vector<std::pair<double, double>>& plan,
+                     const std::vector<std::pair<double, double>>& driven) {
+  Image img = vegetationPicture(veg, cost, scale);
+  const uint8_t red[3] = {220, 30, 30}, yellow[3] = {250, 210, 0};
+  drawPath(&img, veg, scale, plan, yellow, 1);
+  drawPath(&img, veg, scale, driven, red, 2);
+  std::string why;
+  if (!writePng(png, img, &why))
+    std::fprintf(stderr, "evaluate_navigation: cannot write %s: %s\n", png.c_str(), why.c_str());
+}
 
 struct RunResult {
   bool reached = false;
   DrivenPathScore driven;
   double final_distance_m = 0.0;
   double sim_s = 0.0, wall_s = 0.0, map_wall_s = 0.0, plan_wall_s = 0.0, field_wall_s = 0.0;
+  uint64_t lines_gated = 0;
   uint64_t sweeps = 0, maps = 0, plans = 0, path_changes = 0, failures = 0;
   ReplannerStats replanner;
   RemissionStats remission;
@@ -261,7 +322,7 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
   sc.scenario = "navigation";
   sc.seed = opt.seed;
   VegetationMap map(opt.map);
-  PerceptionSink sink(opt.front, clf, map);
+  PerceptionSink sink(opt.front, clf, map, opt.max_attitude_rate_deg_s);
   sim::LiveSimulator live(sc, sink);
   if (!live.init(err)) return false;
   if (!live.scenario().has_goal) {
@@ -277,7 +338,7 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
   std::vector<std::pair<double, double>> driven_xy, last_plan;
   CostGrid grid;  // the planner's current grid (also the follower's stop check)
   bool have_grid = false;
-  double next_map = 0.0, last_progress_t = 0.0, last_report = -1e9;
+  double next_map = 0.0, next_snapshot = 0.0, last_progress_t = 0.0, last_report = -1e9;
   Eigen::Vector2d last_progress_xy(s0.x, s0.y);
   FollowState last_state = FollowState::Idle;
   std::string last_status;
@@ -339,6 +400,15 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
     if (k.state != last_state && !opt.quiet && k.state != FollowState::Following)
       std::fprintf(stderr, "%s: t %.1f s: follower %s\n", label.c_str(), t, followStateName(k.state));
     last_state = k.state;
+    if (opt.snapshot_period_s > 0 && !opt.out_dir.empty() && t >= next_snapshot &&
+        !map.layers().vegetation.empty()) {
+      next_snapshot = t + opt.snapshot_period_s;
+      char name[64];
+      std::snprintf(name, sizeof name, "_t%05.1f.png", t);
+      const MapLayers& L = map.layers();
+      writeMapPicture(opt.out_dir + "/" + opt.file_tag + name, around(L.vegetation, truth.x, truth.y, 15),
+                      around(L.cost, truth.x, truth.y, 15), 3, last_plan, driven_xy);
+    }
     const double to_goal = std::hypot(truth.x - goal.x, truth.y - goal.y);
     if (t - last_report >= 10.0) {
       last_report = t;
@@ -369,23 +439,16 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
       break;
     }
   }
-  if (!opt.out_dir.empty() && !map.layers().vegetation.empty()) {
-    const int scale = 2;
-    Image img = vegetationPicture(map.layers().vegetation, map.layers().cost, scale);
-    const uint8_t red[3] = {220, 30, 30}, yellow[3] = {250, 210, 0};
-    drawPath(&img, map.layers().vegetation, scale, last_plan, yellow, 1);
-    drawPath(&img, map.layers().vegetation, scale, driven_xy, red, 2);
-    std::string why;
-    const std::string png = opt.out_dir + "/" + opt.file_tag + "_map.png";
-    if (!writePng(png, img, &why))
-      std::fprintf(stderr, "%s: cannot write %s: %s\n", label.c_str(), png.c_str(), why.c_str());
-  }
+  if (!opt.out_dir.empty() && !map.layers().vegetation.empty())
+    writeMapPicture(opt.out_dir + "/" + opt.file_tag + "_map.png", map.layers().vegetation,
+                    map.layers().cost, 2, last_plan, driven_xy);
   const sim::LiveState truth = live.truth();
   r->final_distance_m = std::hypot(truth.x - goal.x, truth.y - goal.y);
   r->reached = r->final_distance_m <= opt.goal_tolerance_m;
   r->driven = driven.score(live.world());
   r->sim_s = live.time();
   r->sweeps = sink.sweeps();
+  r->lines_gated = sink.linesGated();
   r->map_wall_s = sink.mapSeconds();
   r->remission = sink.remissionStats();
   r->replanner = replanner.stats();
@@ -426,6 +489,7 @@ void printRun(const std::string& p, const RunResult& r, double shortest) {
               p.c_str(), (unsigned long long)rs.vegetation, p.c_str(),
               (unsigned long long)rs.beyond_range, p.c_str(), (unsigned long long)rs.outside_box,
               p.c_str(), (unsigned long long)rs.uncovered);
+  std::printf("%slines_gated: %llu\n", p.c_str(), static_cast<unsigned long long>(r.lines_gated));
   std::printf("%sfinal_distance_to_goal_m: %.2f\n", p.c_str(), r.final_distance_m);
   std::printf("%send: %s\n", p.c_str(), r.end.c_str());
   std::printf("%ssim_time_s: %.1f\n%ssweeps: %llu\n%scost_grids: %llu\n", p.c_str(), r.sim_s,
@@ -443,7 +507,7 @@ int main(int argc, char** argv) {
   RunOptions opt;
   std::string model_in, save_model;
   std::vector<uint64_t> train_seeds, vibration_seeds;
-  std::string train_platform = "pioneer2at";
+  std::string train_platform;  // empty = the navigation robot's
   tools::ConfigValues config_values;
   double weight = -1.0;
   bool foil = true;
@@ -477,6 +541,10 @@ int main(int argc, char** argv) {
       opt.goal_tolerance_m = tools::argDouble(next());
     else if (a == "--threads")
       threads = tools::argInt(next());
+    else if (a == "--max-attitude-rate")
+      opt.max_attitude_rate_deg_s = tools::argDouble(next());
+    else if (a == "--snapshot-period")
+      opt.snapshot_period_s = tools::argDouble(next());
     else if (a == "--out-dir")
       opt.out_dir = next();
     else if (a == "--quiet")
@@ -534,6 +602,15 @@ int main(int argc, char** argv) {
   std::string err;
   const double t0 = wallNow();
 
+  // The navigation world: its robot learns on its own geometry by default; the truth is
+  // kept for the yardsticks below (evaluation only).
+  sim::Scenario scen;
+  if (!sim::buildScenario("navigation", opt.seed, 0.05, 0.0, &scen, &err)) {
+    std::fprintf(stderr, "evaluate_navigation: %s\n", err.c_str());
+    return 1;
+  }
+  if (train_platform.empty()) train_platform = scen.info.platform;
+
   // ------------------------------------------------------------------ the remission model
   RemissionClassifier clf(rc);
   std::string model_desc;
@@ -586,11 +663,6 @@ int main(int argc, char** argv) {
   const double t_model = wallNow() - t0;
 
   // ----------------------------------------------- the yardsticks on the truth (evaluation)
-  sim::Scenario scen;
-  if (!sim::buildScenario("navigation", opt.seed, 0.05, 0.0, &scen, &err)) {
-    std::fprintf(stderr, "evaluate_navigation: %s\n", err.c_str());
-    return 1;
-  }
   double shortest = 0.0, shortest_veg = 0.0, street_optimum = 0.0;
   {
     TruthCostConfig tcc;

@@ -15,6 +15,8 @@ void CostModelConfig::visit(ConfigVisitor& v) {
   v.field("robot_radius_m", &robot_radius_m, 0.0, 10.0, "[m] lethal cells are grown by this radius");
   v.field("vegetation_inflation_m", &vegetation_inflation_m, 0.0, 10.0,
           "[m] vegetation cost max-filtered over this radius (0 = off)");
+  v.field("unknown_vegetation_reach_m", &unknown_vegetation_reach_m, 0.0, 10.0,
+          "[m] unknown cells this close to known vegetation cost as much as it (0 = off)");
 }
 
 void SimplifyConfig::visit(ConfigVisitor& v) {
@@ -39,6 +41,8 @@ bool CostModelConfig::validate(std::string* why) const {
   if (!(robot_radius_m >= 0 && robot_radius_m <= 10)) return bad("robot_radius_m in [0, 10]");
   if (!(vegetation_inflation_m >= 0 && vegetation_inflation_m <= 10))
     return bad("vegetation_inflation_m in [0, 10]");
+  if (!(unknown_vegetation_reach_m >= 0 && unknown_vegetation_reach_m <= 10))
+    return bad("unknown_vegetation_reach_m in [0, 10]");
   return true;
 }
 
@@ -113,6 +117,28 @@ CostField::CostField(const CostGrid& grid, const CostModelConfig& config) : conf
     }
   } else {
     veg_ = raw;
+  }
+  // Known vegetation extrapolated into the unknown: a separable square max filter of the raw
+  // known costs (O(cells x window), ~0.1 s for 1e6 cells and a 2 m reach), kept on unknown
+  // cells only, so a known street keeps its own cost.
+  if (config.unknown_vegetation_reach_m > 0) {
+    const int k = static_cast<int>(std::floor(config.unknown_vegetation_reach_m / res_ + 1e-9));
+    std::vector<float> rows(n, 0.f), ext(n, 0.f);
+    for (int iy = 0; iy < h_; ++iy)
+      for (int ix = 0; ix < w_; ++ix) {
+        float m = 0.f;
+        for (int jx = std::max(0, ix - k), j1 = std::min(w_ - 1, ix + k); jx <= j1; ++jx)
+          m = std::max(m, raw[index(jx, iy)]);
+        rows[index(ix, iy)] = m;
+      }
+    for (int iy = 0; iy < h_; ++iy)
+      for (int ix = 0; ix < w_; ++ix) {
+        if (kind_[index(ix, iy)] != kUnknownKind) continue;
+        float m = 0.f;
+        for (int jy = std::max(0, iy - k), j1 = std::min(h_ - 1, iy + k); jy <= j1; ++jy)
+          m = std::max(m, rows[index(ix, jy)]);
+        veg_[index(ix, iy)] = std::max(veg_[index(ix, iy)], m);
+      }
   }
   const float w = static_cast<float>(config.vegetation_weight);
   const float u = static_cast<float>(config.unknown_cost);

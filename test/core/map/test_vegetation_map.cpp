@@ -405,7 +405,7 @@ TEST(VegetationMapLayers, SubVoxelHeightsKeepAKerbDrivableAndABoxLethal) {
   VegetationMapConfig c;
   ASSERT_NEAR(c.max_step_m, 0.15, 1e-9);
   ASSERT_NEAR(c.obstacle_min_height_m, 0.25, 1e-9);
-  c.sub_voxel_heights = true;  // off by default (issue 13: the weighted run then leaves the street)
+  ASSERT_TRUE(c.sub_voxel_heights);  // the default
   VegetationMap m(c);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> noise(-0.004f, 0.004f);

@@ -223,3 +223,37 @@ TEST(GridPlanner, UnreachableGoalIsReportedWithoutSearch) {
   EXPECT_TRUE(r.path.empty());
   EXPECT_NE(r.message.find("not connected"), std::string::npos) << r.message;
 }
+
+// A lawn seen only along its near edge: the unknown cells behind it, within reach, cost as
+// much as the lawn; farther ones and the known street keep their own cost.
+TEST(CostField, UnknownCellsNearVegetationInheritItsCost) {
+  CostGrid g(0, 0, 0.1, 100, 40, CostGrid::kUnknown);
+  test::fill(&g, 0.0, 0.0, 4.0, 4.0, 0.0f);   // known street, x < 4
+  test::fill(&g, 4.0, 0.0, 5.0, 4.0, 1.0f);   // the seen strip of lawn, 4 <= x < 5
+  CostModelConfig c;
+  c.unknown_vegetation_reach_m = 2.0;
+  const CostField f(g, c);
+  int ix, iy;
+  auto rateAt = [&](double x, double y) {
+    EXPECT_TRUE(f.cellOf(x, y, &ix, &iy));
+    return f.rate(ix, iy);
+  };
+  const float w = static_cast<float>(c.vegetation_weight), u = static_cast<float>(c.unknown_cost);
+  EXPECT_FLOAT_EQ(rateAt(3.95, 2.0), 0.0f);  // known street beside the lawn: its own cost
+  EXPECT_FLOAT_EQ(rateAt(4.5, 2.0), w);      // the lawn
+  EXPECT_FLOAT_EQ(rateAt(6.85, 2.0), w);     // unknown, 1.9 m behind the strip
+  EXPECT_FLOAT_EQ(rateAt(7.15, 2.0), u);     // unknown, 2.2 m behind: optimistic again
+  EXPECT_FLOAT_EQ(f.vegetation(ix, iy), 0.0f);
+  // off: every unknown cell costs unknown_cost
+  c.unknown_vegetation_reach_m = 0.0;
+  const CostField off(g, c);
+  ASSERT_TRUE(off.cellOf(5.5, 2.0, &ix, &iy));
+  EXPECT_FLOAT_EQ(off.rate(ix, iy), u);
+  // so a path straight on behind the strip pays for 2 m more of lawn with it than without
+  const PathCost with = f.pathCost({Vec2(3.5, 2.0), Vec2(9.5, 2.0)});
+  const PathCost without = off.pathCost({Vec2(3.5, 2.0), Vec2(9.5, 2.0)});
+  EXPECT_NEAR(with.cost - without.cost, 2.0 * (w - u), 0.15 * w);
+  c.unknown_vegetation_reach_m = -1.0;
+  std::string why;
+  EXPECT_FALSE(c.validate(&why));
+}

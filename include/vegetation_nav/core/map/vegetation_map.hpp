@@ -58,9 +58,9 @@ struct VegetationMapConfig {
   double surface_min_gap_m = 0.2;
   /// Track per column the mean z of the points in the lowest run's top and bottom voxel
   /// (ColumnHeight, 8 bytes per 2D cell) and use them for the step and obstacle tests instead
-  /// of voxel centres (a 12 cm kerb then reads ~12 cm, not 0.2 m). Off by default: with
-  /// drivable kerbs the navigation run leaves the street (docs/planning.md, issue 13 open).
-  bool sub_voxel_heights = false;
+  /// of voxel centres (a 12 cm kerb then reads ~12 cm, not 0.2 m, and is drivable at
+  /// max_step_m 0.15). Off: the voxel-centre map of before (kerbs fence streets in).
+  bool sub_voxel_heights = true;
   /// [m] a patch whose vertical extent is at least this is an obstacle (wall, trunk, bush).
   /// The extent is measured from the point heights where the column tracks them
   /// (SurfacePatch::height), else counted in voxels.

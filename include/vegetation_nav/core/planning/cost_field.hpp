@@ -37,6 +37,11 @@ struct CostModelConfig {
   /// [m] the vegetation cost is max-filtered over a disk of this radius, so that the whole
   /// footprint, not only the robot's centre, stays off grass. 0 = off.
   double vegetation_inflation_m = 0.0;
+  /// [m] an unknown cell within this distance (a square) of known vegetation costs as much as
+  /// the most vegetated of those cells: a lawn goes on beyond what the laser saw of it. A robot
+  /// that sees ~2 m ahead otherwise meets the near edge of a lawn, finds it only 2 m deep and
+  /// unknown behind, and drives on over it. 0 = off (unknown cells cost unknown_cost).
+  double unknown_vegetation_reach_m = 2.0;
 
   void visit(ConfigVisitor& v);
   bool validate(std::string* why) const;
@@ -79,7 +84,8 @@ class CostField {
   bool unknown(int ix, int iy) const { return kind_[index(ix, iy)] == kUnknownKind; }
   /// Extra cost per metre of the cell (w * vegetation or unknown_cost); +inf if blocked.
   float rate(int ix, int iy) const { return rate_[index(ix, iy)]; }
-  /// The (inflated) vegetation cost in [0, 1] of a known cell, 0 for unknown ones.
+  /// The (inflated) vegetation cost in [0, 1] of a known cell; for an unknown one 0, or what
+  /// unknown_vegetation_reach_m carries into it.
   float vegetation(int ix, int iy) const { return veg_[index(ix, iy)]; }
 
   /// On the grid and not blocked.
