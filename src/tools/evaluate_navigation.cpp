@@ -115,8 +115,8 @@ Pose2 toPose2(const Eigen::Isometry3d& T) {
 /// The perception half of the pipeline on the simulator's streams, as the nodelets see them:
 /// scans posed from odometry and the tilt joint (SimScanPoser: tf in memory), sweeps from the
 /// ScanFrontEnd, classified and inserted into the map in the map frame (localization map ->
-/// odom at the sweep's middle stamp, as tf would interpolate it). Runs on the simulator's
-/// thread inside runUntil().
+/// odom interpolated at each line's stamp, as tf would, once it covers the sweep). Runs on the
+/// simulator's thread inside runUntil().
 class PerceptionSink : public sim::SimSink {
  public:
   PerceptionSink(const ScanFrontEndConfig& front, const RemissionClassifier& clf, VegetationMap& map,
