@@ -56,6 +56,19 @@ std::vector<std::pair<int, int>> disk(double r) {
       if (dx * dx + dy * dy <= r * r + 1e-9) d.emplace_back(dx, dy);
   return d;
 }
+// out[i] = max of in[j], |j - i| <= k, over n non-negative values `stride` apart. Padded
+// with zeros (neutral for them) every window is 2k + 1 long; blocks of that length carry prefix
+// and suffix maxima, and a window spans at most two blocks.
+void slidingMax(const float* in, int stride, int n, int k, float* out) {
+  if (n <= 0) return;
+  const int b = 2 * k + 1, m = n + 2 * k;
+  std::vector<float> pad(m, 0.f), pre(m), suf(m);
+  for (int i = 0; i < n; ++i) pad[i + k] = in[i * stride];
+  for (int i = 0; i < m; ++i) pre[i] = (i % b == 0) ? pad[i] : std::max(pre[i - 1], pad[i]);
+  for (int i = m - 1; i >= 0; --i)
+    suf[i] = (i == m - 1 || (i + 1) % b == 0) ? pad[i] : std::max(suf[i + 1], pad[i]);
+  for (int i = 0; i < n; ++i) out[i * stride] = std::max(suf[i], pre[i + 2 * k]);
+}
 }  // namespace
 
 CostField::CostField(const CostGrid& grid, const CostModelConfig& config) : config_(config) {
@@ -119,26 +132,16 @@ CostField::CostField(const CostGrid& grid, const CostModelConfig& config) : conf
     veg_ = raw;
   }
   // Known vegetation extrapolated into the unknown: a separable square max filter of the raw
-  // known costs (O(cells x window), ~0.1 s for 1e6 cells and a 2 m reach), kept on unknown
-  // cells only, so a known street keeps its own cost.
+  // known costs (van Herk / Gil-Werman: O(cells), whatever the reach), kept on unknown cells
+  // only, so a known street keeps its own cost.
   if (config.unknown_vegetation_reach_m > 0) {
     const int k = static_cast<int>(std::floor(config.unknown_vegetation_reach_m / res_ + 1e-9));
-    std::vector<float> rows(n, 0.f), ext(n, 0.f);
+    std::vector<float> rows(n, 0.f), cols(n, 0.f);
     for (int iy = 0; iy < h_; ++iy)
-      for (int ix = 0; ix < w_; ++ix) {
-        float m = 0.f;
-        for (int jx = std::max(0, ix - k), j1 = std::min(w_ - 1, ix + k); jx <= j1; ++jx)
-          m = std::max(m, raw[index(jx, iy)]);
-        rows[index(ix, iy)] = m;
-      }
-    for (int iy = 0; iy < h_; ++iy)
-      for (int ix = 0; ix < w_; ++ix) {
-        if (kind_[index(ix, iy)] != kUnknownKind) continue;
-        float m = 0.f;
-        for (int jy = std::max(0, iy - k), j1 = std::min(h_ - 1, iy + k); jy <= j1; ++jy)
-          m = std::max(m, rows[index(ix, jy)]);
-        veg_[index(ix, iy)] = std::max(veg_[index(ix, iy)], m);
-      }
+      slidingMax(&raw[index(0, iy)], 1, w_, k, &rows[index(0, iy)]);
+    for (int ix = 0; ix < w_; ++ix) slidingMax(&rows[index(ix, 0)], w_, h_, k, &cols[index(ix, 0)]);
+    for (size_t i = 0; i < n; ++i)
+      if (kind_[i] == kUnknownKind) veg_[i] = std::max(veg_[i], cols[i]);
   }
   const float w = static_cast<float>(config.vegetation_weight);
   const float u = static_cast<float>(config.unknown_cost);

@@ -3,7 +3,9 @@
 // the grid reference planner.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "planning_test_worlds.hpp"
 #include "vegetation_nav/core/planning/cost_field.hpp"
@@ -256,4 +258,33 @@ TEST(CostField, UnknownCellsNearVegetationInheritItsCost) {
   c.unknown_vegetation_reach_m = -1.0;
   std::string why;
   EXPECT_FALSE(c.validate(&why));
+}
+
+// The reach filter against a brute-force square max on a random grid (edges, several reaches).
+TEST(CostField, UnknownVegetationReachMatchesABruteForceMax) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u01(0.f, 1.f);
+  CostGrid g(0, 0, 0.1, 37, 23, 0.0f);
+  for (float& c : g.cost) {
+    const float r = u01(rng);
+    c = r < 0.5f ? CostGrid::kUnknown : (r < 0.52f ? CostGrid::kLethal : u01(rng));
+  }
+  for (double reach : {0.1, 0.35, 1.0, 5.0}) {
+    CostModelConfig c;
+    c.robot_radius_m = 0.0;
+    c.unknown_vegetation_reach_m = reach;
+    const CostField f(g, c);
+    const int k = static_cast<int>(std::floor(reach / 0.1 + 1e-9));
+    for (int iy = 0; iy < g.height; ++iy)
+      for (int ix = 0; ix < g.width; ++ix) {
+        if (!CostGrid::isUnknown(g.at(ix, iy))) continue;
+        float m = 0.f;
+        for (int jy = std::max(0, iy - k); jy <= std::min(g.height - 1, iy + k); ++jy)
+          for (int jx = std::max(0, ix - k); jx <= std::min(g.width - 1, ix + k); ++jx) {
+            const float v = g.at(jx, jy);
+            if (!CostGrid::isUnknown(v) && !CostGrid::isLethal(v)) m = std::max(m, v);
+          }
+        ASSERT_FLOAT_EQ(f.vegetation(ix, iy), m) << "reach " << reach << " cell " << ix << "," << iy;
+      }
+  }
 }
