@@ -39,7 +39,7 @@ using ModelLog = std::function<void(const std::string&)>;
 
 struct SelfSupervisedRemissionConfig {
   std::vector<uint64_t> vibration_seeds;  ///< `vibration` scenario seeds: the IMU classifier
-  std::vector<uint64_t> training_seeds;   ///< Pioneer drives labelled by it
+  std::vector<uint64_t> training_seeds;   ///< drives of training_scenario labelled by it
   std::string training_scenario = "training";
   /// The robot of the vibration tracks and the training drives (a PlatformConfig name; empty =
   /// the scenarios' Pioneer 2AT). The robot that navigates should learn on its own geometry:
