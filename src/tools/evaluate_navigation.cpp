@@ -154,7 +154,6 @@ class PerceptionSink : public sim::SimSink {
   }
   uint64_t sweeps() const { return sweeps_; }
   uint64_t linesGated() const { return lines_gated_; }
-  uint64_t sweepsWithoutPose() const { return sweeps_no_pose_; }
   bool takeChanged() {
     const bool c = changed_;
     changed_ = false;
@@ -193,10 +192,8 @@ class PerceptionSink : public sim::SimSink {
   }
   void addSweep(const Sweep& sw) {
     Eigen::Isometry3d map_T_odom;
-    if (!mapTodom(0.5 * (sw.stamp_begin + sw.stamp_end), &map_T_odom)) {
-      ++sweeps_no_pose_;
-      return;
-    }
+    // drainPending() hands over only sweeps the localization covers: this cannot wait
+    if (!mapTodom(0.5 * (sw.stamp_begin + sw.stamp_end), &map_T_odom)) return;
     const double t0 = wallNow();
     clf_.classify(sw, &p_, &rstats_);
     // odom is planar (wheel odometry): the robot's height, pitch and roll live in map -> odom,
@@ -253,7 +250,7 @@ class PerceptionSink : public sim::SimSink {
   PoseHistory loc_;  ///< map -> odom
   sim::SimOdom odom_;
   bool have_odom_ = false, changed_ = false;
-  uint64_t sweeps_ = 0, sweeps_no_pose_ = 0;
+  uint64_t sweeps_ = 0;
   double map_s_ = 0.0;
 };
 
@@ -278,15 +275,13 @@ struct RunOptions {
   double snapshot_period_s = 0.0;
 };
 
-/// `g` cut to the cells within `r` of (x, y) (-1 outside it): snapshots of the map around the robot.
+/// `g` cut to the cells within `r` of (x, y) (its fill outside it): snapshots around the robot.
 Grid2D<int8_t> around(const Grid2D<int8_t>& g, double x, double y, double r) {
   const double res = g.resolution();
   const int n = static_cast<int>(std::ceil(2 * r / res));
-  const int ix0 = static_cast<int>(std::floor((x - r - g.originX()) / res));
-  const int iy0 = static_cast<int>(std::floor((y - r - g.originY()) / res));
-  Grid2D<int8_t> out(g.originX() + ix0 * res, g.originY() + iy0 * res, res, n, n, -1);
-  for (int iy = 0; iy < n; ++iy)
-    for (int ix = 0; ix < n; ++ix) out.at(ix, iy) = g.get(ix0 + ix, iy0 + iy);
+  Grid2D<int8_t> out = g;
+  out.reshape(static_cast<int>(std::floor((x - r - g.originX()) / res)),
+              static_cast<int>(std::floor((y - r - g.originY()) / res)), n, n);
   return out;
 }
 
