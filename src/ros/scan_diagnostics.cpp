@@ -34,6 +34,7 @@ void addScanDiagnostics(const TfScanFrontEnd& f, diagnostic_updater::DiagnosticS
   stat->add("normals_estimated", s.normals.estimated);
   stat->add("normals_few_neighbors", s.normals.few_neighbors);
   stat->add("normals_degenerate", s.normals.degenerate + s.normals.in_scan_plane);
+  stat->add("normals_rough", s.normals.rough);
   stat->add("normals_scan_stride", s.normals.scan_stride_used);
   stat->add("joint_samples", fe.joint_samples);
   stat->add("joint_rejected", fe.joint_rejected);

@@ -78,6 +78,7 @@ void usage() {
       "  --set NAME=VALUE, --config FILE  sweep_assembler/<param> (e.g.\n"
       "                      sweep_assembler/normals/min_planarity=50) and vegetation_map/<param>,\n"
       "                      for the training drives and the campus drive alike\n"
+      "  --canopy FILE       grass canopy of every simulated world (config/sim_canopy_turbid.yaml)\n"
       "  --exclude-curb      score curbs neither in the map nor for points (default: curb =\n"
       "                      street, as process_bag)\n");
 }
@@ -197,6 +198,9 @@ class ChosenAreas {
   std::vector<uint8_t> label_;
 };
 
+/// --canopy: the grass canopy of every simulated world (training and judged alike).
+std::string g_canopy_file;
+
 /// The campus platform's drives on other seeds, labelled by chosen areas (or per-beam truth).
 bool collectCampusTraining(const std::vector<uint64_t>& seeds, double duration,
                            const std::string& labels, double margin, double max_range,
@@ -211,6 +215,7 @@ bool collectCampusTraining(const std::vector<uint64_t>& seeds, double duration,
     sc.seed = s;
     sc.duration = duration;
     sc.assembler = assembler;
+    sc.canopy_file = g_canopy_file;
     sc.on_world = [&](const sim::World& w) {
       world.reset(new sim::World(w));
       if (labels == "areas") areas.reset(new ChosenAreas(*world, margin));
@@ -309,6 +314,8 @@ int main(int argc, char** argv) {
       errors_out = next();
     else if (a == "--write-point-errors")
       point_errors_out = next();
+    else if (a == "--canopy")
+      g_canopy_file = next();
     else if (a == "--quiet")
       quiet = true;
     else if (a == "-h" || a == "--help") {
@@ -402,6 +409,7 @@ int main(int argc, char** argv) {
       ssc.vibration_seeds = vibration_seeds;
       ssc.training_seeds = train_seeds;
       ssc.assembler = assembler;
+      ssc.canopy_file = g_canopy_file;
       ssc.max_range = max_range;
       ssc.threads = threads;
       if (!selfSupervisedRemissionSet(ssc, &set, &err,
@@ -459,6 +467,7 @@ int main(int argc, char** argv) {
     tc.scenario = "test";
     tc.seed = seed;
     tc.assembler = assembler;
+    tc.canopy_file = g_canopy_file;
     std::vector<float> pt;
     RemissionStats rs;
     const float prior = static_cast<float>(rc.prior);
@@ -502,6 +511,7 @@ int main(int argc, char** argv) {
   sc.seed = seed;
   sc.duration = duration;
   sc.assembler = assembler;
+  sc.canopy_file = g_canopy_file;
   sc.on_world = [&](const sim::World& w) {
     world.reset(new sim::World(w));
     border.reset(new BorderDistanceMap(*world));

@@ -4,7 +4,9 @@
 // and compares per point:
 //   - the incidence angle with SimScan::truth_incidence (what the classifier consumes);
 //   - the 3D normal with the true surface normal, found by re-casting the beam in the true
-//     world from the true pose (points whose re-cast range differs by > 3 cm are skipped).
+//     world from the true pose (points whose re-cast range differs by > 3 cm are skipped). The
+//     re-cast sees the grass canopy as its envelope (the surface whose normal the assembler
+//     estimates): a canopy return may lie behind it by its blade depth, never in front.
 // Flat ground = paved materials (asphalt, tiles, paint) where the height field is level
 // (normal within 1 deg of vertical). Nothing is trained, so there is no training seed.
 #include <algorithm>
@@ -15,6 +17,7 @@
 #include <deque>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -36,7 +39,8 @@ void usage() {
                "usage: evaluate_normals [--seed N] [--scenario test] [--duration S]\n"
                "                        [--platform NAME] [--half-window-beams K]\n"
                "                        [--half-window-scans K] [--scan-stride S]\n"
-               "                        [--no-beam-interpolation]\n");
+               "                        [--no-beam-interpolation] [--canopy FILE]\n"
+               "                        [--max-residual M] [--max-residual-far M]\n");
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -163,7 +167,14 @@ struct Evaluator : public sim::SimSink {
       axes[i] = p.lines[i].posed.fixed_T_laser_begin.linear().col(2).cast<float>();
     }
     estimateNormals(s, origins, axes, config_.assembler.normals, &normals);
-    const sim::World& world = sim_.world();
+    if (!envelope_) {
+      envelope_ = std::make_unique<sim::World>(sim_.world());
+      sim::CanopyConfig opaque = envelope_->canopy();
+      opaque.volume = false;
+      envelope_->setCanopy(opaque);
+    }
+    const sim::World& world = *envelope_;
+    const bool turbid = sim_.world().canopy().volume;
     const Eigen::Isometry3d& base_T_tilt = poser_.baseTtilt();
     for (uint32_t i = 0; i < s.scans; ++i) {
       const sim::SimScan& truth = p.lines[i].scan;
@@ -196,7 +207,11 @@ struct Evaluator : public sim::SimSink {
         Material hit_m;
         const bool hit =
             world.raycast(map_T_laser.translation(), dir, 100.0, &range, &n_true, &hit_m);
-        const bool same_surface = hit && std::fabs(range - truth.truth_range[b]) < 0.03;
+        // a canopy return lies up to its blade depth behind the envelope
+        const double behind = truth.truth_range[b] - range;
+        const bool same_surface =
+            hit && behind > -0.03 &&
+            behind < 0.03 + (turbid && isVegetation(m) && hit_m == m ? kMaxBladeDepth : 0.0);
         double n_err = std::nan("");
         if (same_surface) {
           const Eigen::Vector3d n_est = map_R_odom * normals[i * s.beams + b].cast<double>();
@@ -215,7 +230,10 @@ struct Evaluator : public sim::SimSink {
     }
   }
 
+  static constexpr double kMaxBladeDepth = 0.5;  ///< [m] along the beam, grazing 10 cm canopy
+
   const sim::Simulator& sim_;
+  std::unique_ptr<sim::World> envelope_;  ///< the true world, canopy opaque
   ScanFrontEndConfig config_;
   ScanFrontEnd front_;
   bool interpolate_;
@@ -255,6 +273,12 @@ int main(int argc, char** argv) {
       config.assembler.normals.scan_stride = vegetation_nav::tools::argInt(next());
     else if (a == "--no-beam-interpolation")
       interpolate = false;
+    else if (a == "--canopy")
+      sim_config.canopy_file = next();
+    else if (a == "--max-residual")
+      config.assembler.normals.max_residual = vegetation_nav::tools::argDouble(next());
+    else if (a == "--max-residual-far")
+      config.assembler.normals.max_residual_far = vegetation_nav::tools::argDouble(next());
     else if (a == "-h" || a == "--help") {
       usage();
       return 0;

@@ -60,7 +60,11 @@ void usage() {
                "  --exclude LIST      street/vegetation materials left out of training and test\n"
                "                      (default 'curb': the street/grass border, as in the paper;\n"
                "                      'none' keeps every isStreet/isVegetation material);\n"
-               "                      with --labels self it applies to the test set only\n");
+               "                      with --labels self it applies to the test set only\n"
+               "  --canopy FILE       grass canopy of every simulated world (default: built-in,\n"
+               "                      opaque; config/sim_canopy_turbid.yaml: turbid medium)\n"
+               "  --set NAME=VALUE, --config FILE  sweep_assembler/<param> for every drive\n"
+               "                      (e.g. sweep_assembler/normals/max_residual=0.015)\n");
 }
 
 double now() {
@@ -68,9 +72,10 @@ double now() {
 }
 
 bool collect(const std::string& scenario, uint64_t seed, double duration, double max_range,
-             const std::vector<bool>& excluded, std::vector<LabelledPoint>* out,
-             uint64_t* n_excluded, SimSweepInfo* info, std::string* err) {
-  SimSweepConfig c;
+             const std::vector<bool>& excluded, const SimSweepConfig& base,
+             std::vector<LabelledPoint>* out, uint64_t* n_excluded, SimSweepInfo* info,
+             std::string* err) {
+  SimSweepConfig c = base;
   c.scenario = scenario;
   c.seed = seed;
   c.duration = duration;
@@ -111,16 +116,30 @@ struct Options {
   std::vector<uint64_t> vibration_seeds;
   std::vector<bool> excluded;  ///< per Material: left out of training and test
   bool self_labels = true;
+  std::string canopy_file;          ///< simulated worlds' grass canopy; empty = built-in
+  SweepAssemblerConfig assembler;   ///< --set sweep_assembler/...: every simulated drive
 };
+
+/// What every simulated drive shares: the canopy and the assembler settings.
+SimSweepConfig simBase(const Options& o) {
+  SimSweepConfig c;
+  c.canopy_file = o.canopy_file;
+  c.assembler = o.assembler;
+  return c;
+}
 
 /// Parses the command line; returns -1 to go on, else the exit status.
 int parseOptions(int argc, char** argv, Options* out) {
   Options& o = *out;
+  vegetation_nav::tools::ConfigValues config_values;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&] { return vegetation_nav::tools::argValue(argc, argv, &i, a); };
+    if (vegetation_nav::tools::configArg(argc, argv, &i, &config_values)) continue;
     if (a == "--seed")
       o.seed = vegetation_nav::tools::argUint(next());
+    else if (a == "--canopy")
+      o.canopy_file = next();
     else if (a == "--train-seeds") {
       std::stringstream ss(next());
       std::string tok;
@@ -226,6 +245,18 @@ int parseOptions(int argc, char** argv, Options* out) {
       }
     }
   }
+  for (const auto& kv : config_values)
+    if (kv.first.rfind("sweep_assembler/", 0) != 0) {
+      std::fprintf(stderr, "evaluate_remission: --set %s: names start with sweep_assembler/\n",
+                   kv.first.c_str());
+      return 2;
+    }
+  std::string why;
+  if (!applyConfigValues(vegetation_nav::tools::configSection(config_values, "sweep_assembler/"),
+                         "sweep_assembler", &o.assembler, &why)) {
+    std::fprintf(stderr, "evaluate_remission: %s\n", why.c_str());
+    return 2;
+  }
   return -1;
 }
 
@@ -293,6 +324,7 @@ bool collectTraining(const Options& o, std::vector<LabelledPoint>* train_out, Si
     std::vector<RangeDifferenceFeature> rough_all, rough;  // per point id
     for (uint64_t s : o.train_seeds) {
       SelfSupervisedSetConfig c;
+      c.sim = simBase(o);
       c.sim.scenario = "training";
       c.sim.seed = s;
       c.sim.duration = o.duration;
@@ -330,7 +362,7 @@ bool collectTraining(const Options& o, std::vector<LabelledPoint>* train_out, Si
     }
   } else {
     for (uint64_t s : o.train_seeds) {
-      if (!collect("training", s, o.duration, o.max_range, o.excluded, &train, &n_excluded_train, &info,
+      if (!collect("training", s, o.duration, o.max_range, o.excluded, simBase(o), &train, &n_excluded_train, &info,
                    &err)) {
         std::fprintf(stderr, "evaluate_remission: simulating training seed %llu: %s\n",
                      static_cast<unsigned long long>(s), err.c_str());
@@ -376,7 +408,7 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "test set %s: %zu points within %g m (%llu beyond)\n", o.test_set_in.c_str(),
                  test.size(), o.max_range, static_cast<unsigned long long>(n_excluded_test));
-  } else if (!collect("test", o.seed, o.duration, o.max_range, o.excluded, &test, &n_excluded_test,
+  } else if (!collect("test", o.seed, o.duration, o.max_range, o.excluded, simBase(o), &test, &n_excluded_test,
                       &test_info, &err)) {
     std::fprintf(stderr, "evaluate_remission: simulating test seed: %s\n", err.c_str());
     return 1;

@@ -49,6 +49,7 @@ void usage() {
          "  --wheel-track M --wheelbase M   footprint (default: platform / Pioneer 2AT)\n"
          "  --max-range M         only label points measured within M (default 0 = all)\n"
          "  --duration S          simulator mode: stop after S simulated seconds (0 = all)\n"
+         "  --canopy FILE         simulator mode: grass canopy (config/sim_canopy_turbid.yaml)\n"
          "  bag topics: --scan scan --imu imu/data --odom odom --joint joint_states\n"
          "  scan front end (the SweepAssembler nodelet's parameters, bag and simulator):\n"
          "    --config FILE (a config/sweep_assembler.yaml)  --set NAME=VALUE\n"
@@ -62,7 +63,7 @@ void usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bag_path, model_path, output, scenario;
+  std::string bag_path, model_path, output, scenario, canopy_file;
   long long seed = -1;
   double duration = 0.0;
   std::string scan_topic = "scan", imu_topic = "imu/data", odom_topic = "odom",
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
     else if (a == "--scenario") scenario = next();
     else if (a == "--seed") seed = vegetation_nav::tools::argInt64(next());
     else if (a == "--duration") duration = vegetation_nav::tools::argDouble(next());
+    else if (a == "--canopy") canopy_file = next();
     else if (a == "--border") lc.border_distance = vegetation_nav::tools::argDouble(next());
     else if (a == "--min-probability") lc.min_probability = vegetation_nav::tools::argDouble(next());
     else if (a == "--wheel-track") wheel_track = vegetation_nav::tools::argDouble(next());
@@ -173,6 +175,7 @@ int main(int argc, char** argv) {
     sc.sim.scenario = scenario;
     sc.sim.seed = std::uint64_t(seed);
     sc.sim.duration = duration;
+    sc.sim.canopy_file = canopy_file;
     sc.sim.assembler = front_config.assembler;
     sc.sim.mode_from_platform = !mode_given;
     sc.labeller = lc;

@@ -37,6 +37,7 @@ void usage(FILE* f) {
                "  --output DIR       writes DIR/<scenario>.bag and DIR/<scenario>_truth.grid\n"
                "  --sensor FILE      sensor model (default: built-in LMS291 = "
                "config/sensors/lms291.yaml)\n"
+               "  --canopy FILE      grass canopy model (default: built-in = config/sim_canopy.yaml)\n"
                "  --duration SEC     stop after SEC simulated seconds (default: whole path)\n"
                "  --platform P       pioneer2at | powerbot | pioneer_at (default: scenario's)\n"
                "  --mount-height H   [m] laser tilt unit height (Hata-Wolf H)\n"
@@ -169,6 +170,8 @@ int main(int argc, char** argv) {
       out_dir = need("--output");
     } else if (a == "--sensor") {
       cfg.sensor_file = need("--sensor");
+    } else if (a == "--canopy") {
+      cfg.canopy_file = need("--canopy");
     } else if (a == "--platform") {
       cfg.platform = need("--platform");
     } else if (a == "--compression") {

@@ -101,6 +101,7 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
   sc.seed = config.seed;
   sc.platform = config.platform;
   sc.duration = config.duration;
+  sc.canopy_file = config.canopy_file;
   sim::Simulator simulator(sc);
   if (!simulator.init(err)) return false;
   out->sensor = simulator.sensor().name;

@@ -61,6 +61,7 @@ bool selfSupervisedRemissionSet(const SelfSupervisedRemissionConfig& config,
     c.sim.seed = s;
     c.sim.platform = config.platform;
     c.sim.assembler = config.assembler;
+    c.sim.canopy_file = config.canopy_file;
     c.labeller.max_range = config.max_range;
     if (!simulateSelfSupervisedSet(c, vib, &ss, nullptr, err)) {
       if (err) *err = "self-supervised labels, seed " + std::to_string(s) + ": " + *err;

@@ -269,6 +269,7 @@ bool SimConfig::validate(std::string* why) const {
     return bad("world_resolution in [0.01, 1]");
   std::string w;
   if (sensor_file.empty() && !sensor.validate(&w)) return bad(w);
+  if (canopy_file.empty() && !canopy.validate(&w)) return bad(w);
   if (!vibration.validate(&w)) return bad(w);
   return true;
 }
@@ -319,8 +320,11 @@ bool Simulator::init(std::string* err) {
   auto im = std::make_unique<Impl>();
   im->sensor = cfg_.sensor;
   if (!cfg_.sensor_file.empty() && !im->sensor.load(cfg_.sensor_file, &why)) return fail(why);
+  CanopyConfig canopy = cfg_.canopy;
+  if (!cfg_.canopy_file.empty() && !canopy.load(cfg_.canopy_file, &why)) return fail(why);
   if (!buildScenario(cfg_.scenario, cfg_.seed, cfg_.world_resolution, cfg_.speed, &im->sc, &why))
     return fail(why);
+  im->sc.world.setCanopy(canopy);
   PlatformConfig::byName(cfg_.platform.empty() ? im->sc.info.platform : cfg_.platform,
                          &im->platform);
   if (cfg_.mount_height > 0) im->platform.mount_z = cfg_.mount_height;

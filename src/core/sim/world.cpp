@@ -202,6 +202,98 @@ bool rayEllipsoid(const Primitive& p, const Eigen::Vector3d& o, const Eigen::Vec
 
 }  // namespace
 
+// ------------------------------------------------------------------ canopy config
+namespace {
+std::vector<std::pair<std::string, double*>> canopyKeys(CanopyConfig* c) {
+  return {{"grass_leaf_area_index", &c->grass_leaf_area_index},
+          {"dry_grass_leaf_area_index", &c->dry_grass_leaf_area_index},
+          {"tile_joint_grass_leaf_area_index", &c->tile_joint_grass_leaf_area_index},
+          {"leaf_projection", &c->leaf_projection},
+          {"profile_exponent", &c->profile_exponent}};
+}
+}  // namespace
+
+double CanopyConfig::leafAreaIndex(Material m) const {
+  switch (m) {
+    case Material::Grass:
+      return grass_leaf_area_index;
+    case Material::DryGrass:
+      return dry_grass_leaf_area_index;
+    case Material::TileJointGrass:
+      return tile_joint_grass_leaf_area_index;
+    default:
+      return 0.0;
+  }
+}
+
+bool CanopyConfig::validate(std::string* why) const {
+  auto bad = [&](const std::string& w) {
+    if (why) *why = "canopy config: " + w;
+    return false;
+  };
+  for (double l : {grass_leaf_area_index, dry_grass_leaf_area_index,
+                   tile_joint_grass_leaf_area_index})
+    if (!(l >= 0 && l <= 20)) return bad("leaf area indices must be in [0, 20] m^2/m^2");
+  if (!(leaf_projection > 0 && leaf_projection <= 1)) return bad("leaf_projection in (0, 1]");
+  if (!(profile_exponent >= 0 && profile_exponent <= 4)) return bad("profile_exponent in [0, 4]");
+  return true;
+}
+
+bool CanopyConfig::parse(const std::string& text, std::string* err) {
+  KeyValueFile f;
+  if (!f.parse(text, err)) return false;
+  CanopyConfig next = *this;
+  auto keys = canopyKeys(&next);
+  std::string e;
+  for (const auto& kv : f.values()) {
+    if (kv.first == "volume") {
+      if (kv.second == "true" || kv.second == "1") {
+        next.volume = true;
+      } else if (kv.second == "false" || kv.second == "0") {
+        next.volume = false;
+      } else {
+        e = "volume must be true or false, not '" + kv.second + "'";
+        break;
+      }
+      continue;
+    }
+    auto it = std::find_if(keys.begin(), keys.end(), [&](const std::pair<std::string, double*>& k) {
+      return k.first == kv.first;
+    });
+    if (it == keys.end()) {
+      e = "unknown key '" + kv.first + "'";
+      break;
+    }
+    if (!f.getDouble(kv.first, it->second, &e)) break;
+  }
+  if (e.empty()) next.validate(&e);
+  if (!e.empty()) {
+    if (err) *err = e;
+    return false;
+  }
+  *this = next;
+  return true;
+}
+
+bool CanopyConfig::load(const std::string& path, std::string* err) {
+  KeyValueFile f;
+  std::string e;
+  if (!f.load(path, &e) || !parse(f.toString(), &e)) {
+    if (err) *err = path + ": " + e;
+    return false;
+  }
+  return true;
+}
+
+std::string CanopyConfig::toString() const {
+  CanopyConfig copy = *this;
+  std::ostringstream os;
+  os.precision(10);
+  os << "volume: " << (volume ? "true" : "false") << "\n";
+  for (const auto& kv : canopyKeys(&copy)) os << kv.first << ": " << *kv.second << "\n";
+  return os.str();
+}
+
 const char* materialName(Material m) {
   switch (m) {
     case Material::None:
@@ -369,7 +461,9 @@ void World::finalize() {
 }
 
 bool World::raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax,
-                           double* t_out, Eigen::Vector3d* n_out, int* hx, int* hy) const {
+                           double* t_out, Eigen::Vector3d* n_out, int* hx, int* hy,
+                           double* depth_out) const {
+  *depth_out = 0.0;
   if (nx_ <= 0 || block_max_.empty()) return false;
   if (d.z() >= 0 && o.z() > terrain_max_) return false;
   double ta = 0.0, tb = tmax;
@@ -390,6 +484,25 @@ bool World::raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   bool hit = false, abort = false;
   const double bs = kBlock * res_;
   const int sx = d.x() > 0 ? 1 : -1, sy = d.y() > 0 ? 1 : -1;
+  const bool volume = canopy_cfg_.volume;
+  const double G = canopy_cfg_.leaf_projection, pe = canopy_cfg_.profile_exponent + 1.0;
+  const double mu = std::abs(d.z());
+  // Optical depth is carried across cells (a beam that grazes one lawn edge and enters the next
+  // keeps what it already lost); the threshold is drawn once, where the beam enters the canopy.
+  bool entered = false;
+  double tau = 0.0, tau_star = 0.0, t_enter = 0.0;
+  auto top_of_solid = [&](size_t i) {
+    return volume ? h_[i] - canopy_[i] * 0.001 : static_cast<double>(h_[i]);
+  };
+  auto finish = [&](int ix, int iy, double t, const Eigen::Vector3d& n, double depth) {
+    *t_out = t;
+    *n_out = n;
+    *hx = ix;
+    *hy = iy;
+    *depth_out = depth;
+    hit = true;
+    return false;
+  };
   traverseGrid(o.x(), o.y(), d.x(), d.y(), x0_, y0_, bs, bx_, by_, ta, tb, axis0,
                [&](int bix, int biy, double t0, double t1, int baxis) {
                  const double zmin = std::min(o.z() + d.z() * t0, o.z() + d.z() * t1);
@@ -399,45 +512,88 @@ bool World::raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
                      [&](int ix, int iy, double c0, double c1, int axis) {
                        if (ix / kBlock != bix || iy / kBlock != biy)
                          return true;  // numerical spill
-                       const double h = h_[idx(ix, iy)];
+                       const size_t i = idx(ix, iy);
+                       const double top = h_[i];
+                       const double c = volume ? canopy_[i] * 0.001 : 0.0;
+                       const double lai = c > 0 ? canopy_cfg_.leafAreaIndex(mat_[i]) : 0.0;
+                       const double h = lai > 0 ? top - c : top;  // the solid surface
                        const double z0 = o.z() + d.z() * c0;
+                       auto envelope_normal = [&] {
+                         return normalAt(x0_ + (ix + 0.5) * res_, y0_ + (iy + 0.5) * res_);
+                       };
+                       if (lai > 0 && z0 >= h) {
+                         // the part of [c0, c1] inside the canopy slab [h, top]
+                         double a = c0, b = c1;
+                         if (mu > 1e-12) {
+                           double ea = (top - o.z()) / d.z(), eb = (h - o.z()) / d.z();
+                           if (ea > eb) std::swap(ea, eb);
+                           a = std::max(a, ea);
+                           b = std::min(b, eb);
+                         } else if (z0 > top) {
+                           b = a;
+                         }
+                         if (a < b) {
+                           if (!entered) {
+                             entered = true;
+                             t_enter = a;
+                             const Eigen::Vector3d pin = o + d * a;
+                             const double u = latticeValue(
+                                 static_cast<int64_t>(std::floor(pin.x() / 0.003)),
+                                 static_cast<int64_t>(std::floor(pin.y() / 0.003)), seed, 8);
+                             tau_star = -std::log(1.0 - u);  // Exp(1): Beer-Lambert gap law
+                           }
+                           // cumulative leaf area from the top down to depth zeta
+                           auto L = [&](double zeta) {
+                             return lai * std::pow(std::min(std::max(zeta / c, 0.0), 1.0), pe);
+                           };
+                           const double za = top - (o.z() + d.z() * a);
+                           const double zb = top - (o.z() + d.z() * b);
+                           const double density =  // leaf area per metre at za (flat beams)
+                               lai * pe / c * std::pow(std::min(std::max(za / c, 0.0), 1.0), pe - 1);
+                           const double dtau = mu > 1e-6 ? G * std::abs(L(zb) - L(za)) / mu
+                                                         : G * density * (b - a);
+                           if (tau + dtau >= tau_star) {
+                             const double need = tau_star - tau;
+                             double t;
+                             if (mu > 1e-6) {
+                               const double l =
+                                   std::max(0.0, L(za) + (d.z() < 0 ? 1 : -1) * need * mu / G);
+                               const double zeta = c * std::pow(std::min(l / lai, 1.0), 1.0 / pe);
+                               t = (top - zeta - o.z()) / d.z();
+                             } else {
+                               t = a + need / std::max(G * density, 1e-12);
+                             }
+                             t = std::min(std::max(t, a), b);
+                             return finish(ix, iy, t, envelope_normal(), t - t_enter);
+                           }
+                           tau += dtau;
+                         }
+                       }
                        if (z0 < h) {
                          if (axis < 0) {
                            if (axis == -2) {  // came from above the block maxima exactly at c0
-                             *t_out = c0;
-                             *n_out = normalAt(x0_ + (ix + 0.5) * res_, y0_ + (iy + 0.5) * res_);
-                             *hx = ix;
-                             *hy = iy;
-                             hit = true;
+                             finish(ix, iy, c0, envelope_normal(), 0.0);
                            }
                            abort = true;  // origin below the surface: no valid return
                            return false;
                          }
                          const int jx = axis == 0 ? ix - sx : ix, jy = axis == 1 ? iy - sy : iy;
-                         const double hp =
-                             (jx >= 0 && jy >= 0 && jx < nx_ && jy < ny_) ? h_[idx(jx, jy)] : 0.0;
-                         *t_out = c0;
-                         // grass canopy edges are not solid faces: only the support can form a wall
-                         const double hs = h - canopy_[idx(ix, iy)] * 0.001;
-                         if (hs - hp > kStepThreshold) {
-                           *n_out =
-                               axis == 0 ? Eigen::Vector3d(-sx, 0, 0) : Eigen::Vector3d(0, -sy, 0);
-                         } else {
-                           *n_out = normalAt(x0_ + (ix + 0.5) * res_, y0_ + (iy + 0.5) * res_);
-                         }
-                         *hx = ix;
-                         *hy = iy;
-                         hit = true;
-                         return false;
+                         const bool in = jx >= 0 && jy >= 0 && jx < nx_ && jy < ny_;
+                         // grass canopy edges are not solid faces: only the support can form a
+                         // wall (against the neighbour's solid top once the canopy is a volume)
+                         const double hp = in ? top_of_solid(idx(jx, jy)) : 0.0;
+                         const double hs = top - canopy_[i] * 0.001;
+                         const Eigen::Vector3d n =
+                             hs - hp > kStepThreshold
+                                 ? (axis == 0 ? Eigen::Vector3d(-sx, 0, 0)
+                                              : Eigen::Vector3d(0, -sy, 0))
+                                 : envelope_normal();
+                         return finish(ix, iy, c0, n, entered ? c0 - t_enter : 0.0);
                        }
                        const double z1 = o.z() + d.z() * c1;
                        if (z1 < h) {
-                         *t_out = (h - o.z()) / d.z();
-                         *n_out = normalAt(x0_ + (ix + 0.5) * res_, y0_ + (iy + 0.5) * res_);
-                         *hx = ix;
-                         *hy = iy;
-                         hit = true;
-                         return false;
+                         const double t = (h - o.z()) / d.z();
+                         return finish(ix, iy, t, envelope_normal(), entered ? t - t_enter : 0.0);
                        }
                        return true;
                      });
@@ -498,16 +654,19 @@ bool World::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, d
   Material mp = Material::None;
   int hx = 0, hy = 0;
   const bool hp = raycastPrims(origin, d, max_range, &tp, &np, &mp);
-  const bool ht = raycastTerrain(origin, d, hp ? tp : max_range, &tt, &nt, &hx, &hy);
+  double depth = 0.0;
+  const bool ht = raycastTerrain(origin, d, hp ? tp : max_range, &tt, &nt, &hx, &hy, &depth);
   if (!hp && !ht) return false;
   if (ht && (!hp || tt <= tp)) {
     hit->range = tt;
     hit->normal = nt;
     hit->material = mat_[idx(hx, hy)];
+    hit->canopy_depth = depth;
   } else {
     hit->range = tp;
     hit->normal = np;
     hit->material = mp;
+    hit->canopy_depth = 0.0;
   }
   if (hit->normal.dot(d) > 0) hit->normal = -hit->normal;
   const Eigen::Vector3d p = origin + d * hit->range;

@@ -21,8 +21,10 @@ void NormalConfig::visit(ConfigVisitor& v) {
   v.field("min_out_of_plane", &min_out_of_plane, 0.0, 1.0,
           "[m] neighbour spread out of the scan plane below this: no normal");
   v.field("max_residual", &max_residual, 0.0, 10.0,
-          "[m] RMS distance of the neighbours from their plane above this (a step): no normal; "
-          "0 = off");
+          "[m] RMS distance of the neighbours from their plane above this (a step; at 1 m, see "
+          "max_residual_far): no normal; 0 = off");
+  v.field("max_residual_far", &max_residual_far, 0.0, 10.0,
+          "[m] max_residual at >= 4 m, linear from max_residual at 1 m; 0 = max_residual");
 }
 
 bool NormalConfig::validate(std::string* why) const {
@@ -49,6 +51,8 @@ bool NormalConfig::validate(std::string* why) const {
     return fail("normals.min_out_of_plane must be >= 0");
   if (!(max_residual >= 0.0) || !std::isfinite(max_residual))
     return fail("normals.max_residual must be >= 0");
+  if (!(max_residual_far >= 0.0) || !std::isfinite(max_residual_far))
+    return fail("normals.max_residual_far must be >= 0");
   return true;
 }
 
@@ -199,7 +203,14 @@ void estimateNormals(const Sweep& sweep, const std::vector<Eigen::Vector3f>& sca
         continue;
       }
       // ev(0): variance of the neighbours along the normal = mean squared plane residual.
-      if (config.max_residual > 0.0 && !(ev(0) <= max_residual2)) {
+      double limit2 = max_residual2;
+      if (config.max_residual_far > 0.0) {
+        const double f = std::min(std::max((p.range - 1.0) / 3.0, 0.0), 1.0);
+        const double limit =
+            config.max_residual + f * (config.max_residual_far - config.max_residual);
+        limit2 = limit * limit;
+      }
+      if (config.max_residual > 0.0 && !(ev(0) <= limit2)) {
         if (stats) ++stats->rough;
         continue;
       }

@@ -24,6 +24,23 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// An organized sweep of scans x beams points at point(s, b), all measured at `range`.
+template <typename PointFn>
+Sweep gridSweep(uint32_t scans, uint32_t beams, float range, PointFn point) {
+  Sweep sweep;
+  sweep.scans = scans;
+  sweep.beams = beams;
+  sweep.points.resize(static_cast<size_t>(scans) * beams);
+  for (uint32_t s = 0; s < scans; ++s)
+    for (uint32_t b = 0; b < beams; ++b) {
+      const Eigen::Vector3f p = point(s, b);
+      SweepPoint& q = sweep.at(s, b);
+      q.x = p.x(), q.y = p.y(), q.z = p.z();
+      q.range = range;
+    }
+  return sweep;
+}
+
 struct SimRun {
   std::vector<Sweep> sweeps;
   // Truth incidence per emitted sweep point (row-major like the sweep).
@@ -86,17 +103,9 @@ std::vector<double> errors(const SimRun& run, Filter filter, size_t* missing = n
 TEST(Normals, ExactOnNoiseFreeOrganizedPlane) {
   const Eigen::Vector3f n_true = Eigen::Vector3f(0.3f, -0.2f, 0.9f).normalized();
   const Eigen::Vector3f u = n_true.unitOrthogonal(), w = n_true.cross(u);
-  Sweep sweep;
-  sweep.scans = 20;
-  sweep.beams = 30;
-  sweep.points.resize(600);
-  for (uint32_t s = 0; s < 20; ++s)
-    for (uint32_t b = 0; b < 30; ++b) {
-      const Eigen::Vector3f p = Eigen::Vector3f(1, 2, -1) + 0.04f * b * u + 0.07f * s * w;
-      SweepPoint& q = sweep.at(s, b);
-      q.x = p.x(), q.y = p.y(), q.z = p.z();
-      q.range = 3.f;
-    }
+  Sweep sweep = gridSweep(20, 30, 3.f, [&](uint32_t s, uint32_t b) {
+    return Eigen::Vector3f(Eigen::Vector3f(1, 2, -1) + 0.04f * b * u + 0.07f * s * w);
+  });
   // Sensor on the +normal side.
   std::vector<Eigen::Vector3f> origins(20, Eigen::Vector3f(1, 2, -1) + 5.f * n_true);
   std::vector<Eigen::Vector3f> normals;
@@ -247,6 +256,31 @@ TEST(Normals, StandingFixedTiltScannerGivesNoNormalNotGarbage) {
   EXPECT_GT(missing, e.size());
 }
 
+TEST(Normals, ResidualLimitFallsWithRange) {
+  // A flat patch whose points alternate +-1.1 cm in height (RMS 1.1 cm): rough enough to be a
+  // step far away (max_residual_far 0.8 cm at >= 4 m), grass blades near the laser (1.5 cm).
+  auto patch = [](float range) {
+    return gridSweep(9, 9, range, [](uint32_t s, uint32_t b) {
+      return Eigen::Vector3f(0.04f * b, 0.07f * s, (s + b) % 2 ? 0.011f : -0.011f);
+    });
+  };
+  const std::vector<Eigen::Vector3f> origins(9, Eigen::Vector3f(0.16f, 0.28f, 2.f));
+  auto estimated = [&](const NormalConfig& c, float range) {
+    std::vector<Eigen::Vector3f> normals;
+    NormalStats stats;
+    estimateNormals(patch(range), origins, {}, c, &normals, &stats);
+    return stats.estimated;
+  };
+  NormalConfig c;  // the settings for the turbid grass canopy (docs/sweep_assembler.md)
+  c.max_residual = 0.015;
+  c.max_residual_far = 0.008;
+  EXPECT_EQ(estimated(c, 1.0f), 81u);
+  EXPECT_EQ(estimated(c, 5.0f), 0u);
+  NormalConfig flat = c;
+  flat.max_residual_far = 0.0;  // one limit at every range
+  EXPECT_EQ(estimated(flat, 5.0f), 81u);
+}
+
 TEST(Normals, InvalidConfigIsRefused) {
   NormalConfig c;
   std::string why;
@@ -262,5 +296,8 @@ TEST(Normals, InvalidConfigIsRefused) {
   EXPECT_FALSE(c.validate(&why));
   c = NormalConfig();
   c.max_residual = -0.01;
+  EXPECT_FALSE(c.validate(&why));
+  c = NormalConfig();
+  c.max_residual_far = std::nan("");
   EXPECT_FALSE(c.validate(&why));
 }

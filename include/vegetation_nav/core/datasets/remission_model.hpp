@@ -46,6 +46,7 @@ struct SelfSupervisedRemissionConfig {
   /// the model's coverage (range x incidence) follows the laser's mount.
   std::string platform;
   SweepAssemblerConfig assembler;         ///< the scan front end's settings on those drives
+  std::string canopy_file;                ///< grass canopy of those worlds; empty = built-in
   double max_range = 5.0;                 ///< [m] farther samples are not kept
   int threads = 2;                        ///< vibration SVM grid search threads
   bool validate(std::string* why) const;

@@ -58,6 +58,8 @@ struct SimConfig {
   double mount_height = 0.0;  ///< [m] override PTU height (Hata-Wolf H); 0 = platform default
   std::string sensor_file;    ///< sensor config (e.g. config/sensors/lms291.yaml); empty = `sensor`
   LaserSensorConfig sensor;   ///< used when sensor_file is empty (defaults = LMS291-S05)
+  std::string canopy_file;    ///< grass canopy config (config/sim_canopy.yaml); empty = `canopy`
+  CanopyConfig canopy;        ///< used when canopy_file is empty
   VibrationConfig vibration;  ///< IMU / vibration model
   double duration = 0.0;      ///< [s] stop after this much sim time; 0 = whole scenario path
   double speed = 0.0;         ///< [m/s] override the scenario's cruise speed; 0 = default

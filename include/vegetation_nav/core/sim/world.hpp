@@ -27,6 +27,31 @@ struct Primitive {
   double yaw = 0.0;  ///< [rad] rotation about z (Box, Ellipsoid)
 };
 
+/// The grass canopy as a turbid medium: leaf area spread through the layer between the support
+/// and the canopy top, so a beam's first return comes from a blade inside the canopy, at a depth
+/// drawn from the gap probability exp(-G * L(depth) / cos(theta)) (Monsi & Saeki 1953, Nilson
+/// 1971; sources and measured effects in docs/simulator.md). The draw is a hash of the world seed
+/// and the 3 mm spot where the beam enters the canopy: blades are static, runs are deterministic.
+struct CanopyConfig {
+  /// true: the turbid medium (config/sim_canopy_turbid.yaml); false (default): the canopy top
+  /// is an opaque surface, the envelope. Off by default until the campus map keeps its goals
+  /// with it (docs/simulator.md, "Grass canopy").
+  bool volume = false;
+  double grass_leaf_area_index = 4.5;             ///< [m^2/m^2] dense mown turf
+  double dry_grass_leaf_area_index = 2.5;         ///< [m^2/m^2] dry, sparser patches
+  double tile_joint_grass_leaf_area_index = 1.5;  ///< [m^2/m^2] tufts in the tile joints
+  double leaf_projection = 0.5;   ///< G: leaf area projected on the beam (spherical leaf angles)
+  double profile_exponent = 1.0;  ///< p: leaf area density grows as (depth below the top)^p
+  /// Leaf area index for a ground material (0 = no canopy volume).
+  double leafAreaIndex(Material m) const;
+  bool validate(std::string* why) const;
+  /// Reads a flat `key: value` file over the current values (missing keys keep them, unknown
+  /// keys are errors), as LaserSensorConfig::load does; config/sim_canopy.yaml has the defaults.
+  bool load(const std::string& path, std::string* err);
+  bool parse(const std::string& text, std::string* err);
+  std::string toString() const;
+};
+
 /// One ray-cast result.
 struct RayHit {
   double range = 0.0;                                 ///< [m] along the unit direction
@@ -34,6 +59,9 @@ struct RayHit {
   Material material = Material::None;
   double wetness = 0.0;    ///< [0,1] surface wetness at the hit (sensor model input)
   double variation = 0.0;  ///< [-1,1] smooth per-patch variation (reflectance jitter)
+  /// [m] how far past the canopy top the return came from (0 off the canopy): blade depth
+  /// along the beam.
+  double canopy_depth = 0.0;
 };
 
 class World {
@@ -85,6 +113,9 @@ class World {
   void fillOrientedRect(double cx, double cy, double yaw, double length, double width, Material m,
                         double height, double canopy = 0.0);
   void addPrimitive(const Primitive& p);
+  /// The canopy model used at ray time (may be changed after finalize()).
+  void setCanopy(const CanopyConfig& c) { canopy_cfg_ = c; }
+  const CanopyConfig& canopy() const { return canopy_cfg_; }
   const std::vector<Primitive>& primitives() const { return prims_; }
   /// Must be called after building and before ray casting (builds the acceleration grids).
   void finalize();
@@ -107,7 +138,7 @@ class World {
  private:
   size_t idx(int ix, int iy) const { return static_cast<size_t>(iy) * nx_ + ix; }
   bool raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
-                      Eigen::Vector3d* n, int* hit_ix, int* hit_iy) const;
+                      Eigen::Vector3d* n, int* hit_ix, int* hit_iy, double* depth) const;
   bool raycastPrims(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double tmax, double* t,
                     Eigen::Vector3d* n, Material* m) const;
 
@@ -116,6 +147,7 @@ class World {
   std::vector<Material> mat_;
   std::vector<float> h_;
   std::vector<uint8_t> canopy_;  ///< [mm] grass canopy above the support
+  CanopyConfig canopy_cfg_;
   std::vector<Primitive> prims_;
   // coarse terrain blocks (max height per kBlock x kBlock cells)
   static constexpr int kBlock = 16;

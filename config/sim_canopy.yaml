@@ -1,0 +1,12 @@
+# Grass canopy of the simulated world, a turbid medium (sim::CanopyConfig; sources in
+# docs/simulator.md, "Grass canopy"). A beam's first return comes from a blade inside the
+# canopy: gap probability exp(-G * L(depth) / cos(theta)), L the cumulative leaf area index
+# from the top down, leaf area density growing as depth^p. Read by `simulate --canopy FILE`;
+# these are the built-in defaults (a gtest keeps them equal): the canopy top is opaque.
+# config/sim_canopy_turbid.yaml switches the turbid medium on.
+volume: false                           # true = turbid medium (config/sim_canopy_turbid.yaml)
+grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf
+dry_grass_leaf_area_index: 2.5          # [m^2/m^2] dry, sparser patches
+tile_joint_grass_leaf_area_index: 1.5   # [m^2/m^2] tufts in tile joints
+leaf_projection: 0.5                    # G, spherical leaf angle distribution
+profile_exponent: 1.0                   # p, densest near the crowns
