@@ -491,8 +491,11 @@ bool World::raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
   // keeps what it already lost); the threshold is drawn once, where the beam enters the canopy.
   bool entered = false;
   double tau = 0.0, tau_star = 0.0, t_enter = 0.0;
+  // The solid top of a cell: its support where the canopy is a volume, else the canopy top.
   auto top_of_solid = [&](size_t i) {
-    return volume ? h_[i] - canopy_[i] * 0.001 : static_cast<double>(h_[i]);
+    return volume && canopy_[i] > 0 && canopy_cfg_.leafAreaIndex(mat_[i]) > 0
+               ? h_[i] - canopy_[i] * 0.001
+               : static_cast<double>(h_[i]);
   };
   auto finish = [&](int ix, int iy, double t, const Eigen::Vector3d& n, double depth) {
     *t_out = t;
@@ -516,7 +519,7 @@ bool World::raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
                        const double top = h_[i];
                        const double c = volume ? canopy_[i] * 0.001 : 0.0;
                        const double lai = c > 0 ? canopy_cfg_.leafAreaIndex(mat_[i]) : 0.0;
-                       const double h = lai > 0 ? top - c : top;  // the solid surface
+                       const double h = top_of_solid(i);
                        const double z0 = o.z() + d.z() * c0;
                        auto envelope_normal = [&] {
                          return normalAt(x0_ + (ix + 0.5) * res_, y0_ + (iy + 0.5) * res_);
