@@ -91,6 +91,8 @@ void usage(FILE* f) {
       "  --set NAME=VALUE      global_planner/..., path_follower/..., vegetation_map/...,\n"
       "                        sweep_assembler/..., remission_classifier/...\n"
       "  --config FILE         the same as a key: value file\n"
+      "  --canopy FILE         grass canopy of every simulated world\n"
+      "                        (config/sim_canopy_turbid.yaml: turbid medium)\n"
       "  --threads N           SVM training threads (default 2)\n"
       "  --max-attitude-rate R [deg/s] do not map scan lines while map -> odom tilts faster\n"
       "                        (default 10; 0 = map all)\n"
@@ -256,6 +258,7 @@ class PerceptionSink : public sim::SimSink {
 
 struct RunOptions {
   uint64_t seed = 1;
+  std::string canopy_file;  ///< grass canopy of the simulated worlds; empty = built-in
   ScanFrontEndConfig front;
   VegetationMapConfig map;
   ReplannerConfig replanner;
@@ -316,6 +319,7 @@ bool runClosedLoop(const RunOptions& opt, const RemissionClassifier& clf, const 
   sim::SimConfig sc;
   sc.scenario = "navigation";
   sc.seed = opt.seed;
+  sc.canopy_file = opt.canopy_file;
   VegetationMap map(opt.map);
   PerceptionSink sink(opt.front, clf, map, opt.max_attitude_rate_deg_s);
   sim::LiveSimulator live(sc, sink);
@@ -542,6 +546,8 @@ int main(int argc, char** argv) {
       opt.snapshot_period_s = tools::argDouble(next());
     else if (a == "--out-dir")
       opt.out_dir = next();
+    else if (a == "--canopy")
+      opt.canopy_file = next();
     else if (a == "--quiet")
       opt.quiet = true;
     else if (tools::configArg(argc, argv, &i, &config_values))
@@ -621,6 +627,7 @@ int main(int argc, char** argv) {
     ssc.training_seeds = train_seeds;
     ssc.platform = train_platform;
     ssc.assembler = opt.front.assembler;
+    ssc.canopy_file = opt.canopy_file;
     ssc.max_range = rc.max_range;
     ssc.threads = threads;
     RemissionTrainingSet set;

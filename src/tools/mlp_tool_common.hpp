@@ -76,6 +76,12 @@ inline bool parseSharedOption(const std::string& a, int argc, char** argv, int* 
     s->drive.grid.max_range_m = argDouble(next());
   else if (a == "--duration")
     s->duration = argDouble(next());
+  else if (a == "--canopy")
+    s->drive.sim.canopy_file = next();
+  else if (a == "--max-residual")
+    s->drive.sim.assembler.normals.max_residual = argDouble(next());
+  else if (a == "--max-residual-far")
+    s->drive.sim.assembler.normals.max_residual_far = argDouble(next());
   else if (a == "--quiet")
     s->quiet = true;
   else
@@ -95,6 +101,8 @@ inline const char* sharedUsage() {
          "  --resolution M         grid cell (default 0.05 m)\n"
          "  --max-range M          grid points within M of the robot (default 5 m; 0 = all)\n"
          "  --duration S           simulate only S seconds per world (0 = whole path)\n"
+         "  --canopy FILE          grass canopy (config/sim_canopy_turbid.yaml: turbid medium)\n"
+         "  --max-residual M --max-residual-far M   the sweeps' normals/max_residual(_far)\n"
          "  --set NAME=VALUE       any TraversabilityGrid parameter (docs/traversability.md),\n"
          "                         e.g. --set line_ground_reference=false; --config FILE.yaml\n"
          "  --quiet                less progress on stderr\n";
