@@ -551,8 +551,11 @@ bool World::raycastTerrain(const Eigen::Vector3d& o, const Eigen::Vector3d& d, d
                            };
                            const double za = top - (o.z() + d.z() * a);
                            const double zb = top - (o.z() + d.z() * b);
-                           const double density =  // leaf area per metre at za (flat beams)
-                               lai * pe / c * std::pow(std::min(std::max(za / c, 0.0), 1.0), pe - 1);
+                           // leaf area per metre at za: only a flat beam needs it (z constant)
+                           const double density =
+                               mu > 1e-6 ? 0.0
+                                         : lai * pe / c *
+                                               std::pow(std::min(std::max(za / c, 0.0), 1.0), pe - 1);
                            const double dtau = mu > 1e-6 ? G * std::abs(L(zb) - L(za)) / mu
                                                          : G * density * (b - a);
                            if (tau + dtau >= tau_star) {
