@@ -15,6 +15,7 @@
 
 #include "mlp_tool_common.hpp"
 #include "tool_args.hpp"
+#include "vegetation_nav/core/remission/baselines.hpp"
 
 using namespace vegetation_nav;
 
@@ -491,6 +492,36 @@ int main(int argc, char** argv) {
   // The hata world's second part (x > 42 m): the 2 m path with low grass on both sides (Fig. 8).
   compare("path_section_", [](const EvalCell& c) { return c.map_x > 42.0f; });
   if (remission && remission_cv > 0) std::printf("remission_svm_cv_accuracy: %.6f\n", remission_cv);
+
+  // One height value and one threshold, as paper 001's grid has (its Sec. IV, second
+  // experiment: the grid "was not able to distinguish the grass from the ground"): fitted on
+  // the training patterns' grass and path cells, scored on the held-out scene's interior ones
+  // (balanced: the mean of both recalls).
+  auto heightThreshold = [&](const char* name, float TerrainPattern::*pf, float EvalCell::*cf) {
+    std::vector<double> v;
+    std::vector<int> y;
+    for (const TerrainPattern& t : train) {
+      if (t.label == TerrainClass::NonNavigable) continue;
+      v.push_back(t.*pf);
+      y.push_back(t.label == TerrainClass::PartiallyNavigable ? 1 : 0);
+    }
+    RemissionThreshold th;  // a 1-D threshold classifier (the remission baseline's)
+    std::string why;
+    if (!th.fit(v, y, &why)) {
+      std::fprintf(stderr, "evaluate_mlp: height threshold (%s): %s\n", name, why.c_str());
+      return;
+    }
+    Share grass, path;
+    for (const EvalCell& c : cells) {
+      if (!c.interior) continue;
+      if (c.truth == TerrainClass::PartiallyNavigable) grass.add(th.predict(c.*cf) == 1);
+      if (c.truth == TerrainClass::Navigable) path.add(th.predict(c.*cf) == 0);
+    }
+    std::printf("height_threshold_%s_m: %.4f\nheight_threshold_%s_grass_path_accuracy: %.6f\n",
+                name, th.threshold, name, 0.5 * (grass.value() + path.value()));
+  };
+  heightThreshold("abs", &TerrainPattern::abs_height, &EvalCell::abs_height);
+  heightThreshold("rel", &TerrainPattern::rel_height, &EvalCell::rel_height);
 
   // Methods 1 and 2 alone (paper 001): obstacles at index 0, free ground above it.
   Share m1_obst, m2_obst, m1_free, m2_free, m1_grass, m2_grass, neg_ditch, neg_false;

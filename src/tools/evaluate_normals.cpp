@@ -330,6 +330,9 @@ int main(int argc, char** argv) {
   std::printf("incidence_error_median_vegetation_deg: %.3f\n", quantile(eval.inc_veg, 0.5));
   std::printf("normal_points_recast: %zu\n", eval.normal_scene.size());
   std::printf("scan_stride_last_sweep: %d\n", st.normals.scan_stride_used);
+  std::printf("normals_estimated: %llu\nnormals_rough: %llu\n",
+              static_cast<unsigned long long>(st.normals.estimated),
+              static_cast<unsigned long long>(st.normals.rough));
   std::printf("beams_invalid: %llu\nbeams_out_of_range: %llu\n",
               static_cast<unsigned long long>(st.beams_invalid),
               static_cast<unsigned long long>(st.beams_out_of_range));
