@@ -12,3 +12,6 @@ dry_grass_leaf_area_index: 2.5          # [m^2/m^2] dry, sparser patches
 tile_joint_grass_leaf_area_index: 1.5   # [m^2/m^2] tufts in tile joints
 leaf_projection: 0.5                    # G, spherical leaf angle distribution
 profile_exponent: 1.0                   # p, densest near the crowns
+unmown_share: 0                         # share of grass cells in unmown patches (sim_canopy_unmown.yaml: 0.1)
+unmown_height_min_m: 0.08               # [m] canopy of unmown patches: one height per patch,
+unmown_height_max_m: 0.15               # [m] between these

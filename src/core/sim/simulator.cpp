@@ -325,6 +325,7 @@ bool Simulator::init(std::string* err) {
   if (!buildScenario(cfg_.scenario, cfg_.seed, cfg_.world_resolution, cfg_.speed, &im->sc, &why))
     return fail(why);
   im->sc.world.setCanopy(canopy);
+  if (im->sc.world.applyUnmownPatches(canopy) > 0) im->sc.world.finalize();
   PlatformConfig::byName(cfg_.platform.empty() ? im->sc.info.platform : cfg_.platform,
                          &im->platform);
   if (cfg_.mount_height > 0) im->platform.mount_z = cfg_.mount_height;

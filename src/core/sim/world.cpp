@@ -209,7 +209,10 @@ std::vector<std::pair<std::string, double*>> canopyKeys(CanopyConfig* c) {
           {"dry_grass_leaf_area_index", &c->dry_grass_leaf_area_index},
           {"tile_joint_grass_leaf_area_index", &c->tile_joint_grass_leaf_area_index},
           {"leaf_projection", &c->leaf_projection},
-          {"profile_exponent", &c->profile_exponent}};
+          {"profile_exponent", &c->profile_exponent},
+          {"unmown_share", &c->unmown_share},
+          {"unmown_height_min_m", &c->unmown_height_min_m},
+          {"unmown_height_max_m", &c->unmown_height_max_m}};
 }
 }  // namespace
 
@@ -236,6 +239,11 @@ bool CanopyConfig::validate(std::string* why) const {
     if (!(l >= 0 && l <= 20)) return bad("leaf area indices must be in [0, 20] m^2/m^2");
   if (!(leaf_projection > 0 && leaf_projection <= 1)) return bad("leaf_projection in (0, 1]");
   if (!(profile_exponent >= 0 && profile_exponent <= 4)) return bad("profile_exponent in [0, 4]");
+  if (!(unmown_share >= 0 && unmown_share <= 1)) return bad("unmown_share in [0, 1]");
+  // the raster stores canopies in mm as uint8
+  if (!(unmown_height_min_m > 0 && unmown_height_min_m <= unmown_height_max_m &&
+        unmown_height_max_m <= 0.25))
+    return bad("unmown heights: 0 < unmown_height_min_m <= unmown_height_max_m <= 0.25 m");
   return true;
 }
 
@@ -429,6 +437,41 @@ void World::fillOrientedRect(double cx, double cy, double yaw, double length, do
 }
 
 void World::addPrimitive(const Primitive& p) { prims_.push_back(p); }
+
+size_t World::applyUnmownPatches(const CanopyConfig& c) {
+  if (!(c.unmown_share > 0)) return 0;
+  // Channel 5 (9 m cells): blobs of a few metres at its top quantile; channel 7 (12 m) sets
+  // each blob's height, so neighbouring patches differ and one patch is roughly level.
+  std::vector<std::pair<float, size_t>> field;
+  for (int iy = 0; iy < ny_; ++iy)
+    for (int ix = 0; ix < nx_; ++ix) {
+      const size_t i = idx(ix, iy);
+      if (mat_[i] != Material::Grass && mat_[i] != Material::DryGrass) continue;
+      field.emplace_back(static_cast<float>(patchField(x0_ + (ix + 0.5) * res_,
+                                                       y0_ + (iy + 0.5) * res_, 5)),
+                         i);
+    }
+  const size_t n = static_cast<size_t>(std::llround(c.unmown_share * field.size()));
+  if (n == 0) return 0;
+  size_t raised = 0;
+  std::nth_element(field.begin(), field.begin() + (n - 1), field.end(),
+                   [](const std::pair<float, size_t>& a, const std::pair<float, size_t>& b) {
+                     return a.first > b.first || (a.first == b.first && a.second < b.second);
+                   });
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = field[k].second;
+    const int ix = static_cast<int>(i % nx_), iy = static_cast<int>(i / nx_);
+    const double g = patchField(x0_ + (ix + 0.5) * res_, y0_ + (iy + 0.5) * res_, 7);
+    const double hc = c.unmown_height_min_m + std::min(std::max(g, 0.0), 1.0) *
+                                                  (c.unmown_height_max_m - c.unmown_height_min_m);
+    const double old = canopy_[i] * 0.001;
+    if (hc <= old) continue;
+    canopy_[i] = static_cast<uint8_t>(std::min(255.0, hc * 1000.0 + 0.5));
+    h_[i] = static_cast<float>(h_[i] - old + canopy_[i] * 0.001);
+    ++raised;
+  }
+  return raised;
+}
 
 void World::finalize() {
   bx_ = (nx_ + kBlock - 1) / kBlock;

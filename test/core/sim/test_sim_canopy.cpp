@@ -147,10 +147,15 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   CanopyConfig f;
   ASSERT_TRUE(f.load("../config/sim_canopy.yaml", &why)) << why;
   EXPECT_EQ(f.toString(), CanopyConfig().toString());
-  // the turbid file differs from the defaults in `volume` only
-  CanopyConfig t;
+  // the turbid file differs from the defaults in `volume` only, the unmown one from the turbid
+  // one in `unmown_share` only
+  CanopyConfig t, u;
   ASSERT_TRUE(t.load("../config/sim_canopy_turbid.yaml", &why)) << why;
+  ASSERT_TRUE(u.load("../config/sim_canopy_unmown.yaml", &why)) << why;
   EXPECT_TRUE(t.volume);
+  EXPECT_GT(u.unmown_share, 0.0);
+  u.unmown_share = t.unmown_share;
+  EXPECT_EQ(u.toString(), t.toString());
   t.volume = false;
   EXPECT_EQ(t.toString(), CanopyConfig().toString());
   CanopyConfig r;
@@ -164,7 +169,9 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   const CanopyConfig before = r;
   for (const char* bad : {"grass_lai: 3\n", "volume: maybe\n", "leaf_projection: 0\n",
                           "grass_leaf_area_index: -1\n", "profile_exponent: nan\n",
-                          "dry_grass_leaf_area_index: x\n"}) {
+                          "dry_grass_leaf_area_index: x\n", "unmown_share: 1.5\n",
+                          "unmown_height_min_m: 0.2\n", "unmown_height_max_m: 0.3\n",
+                          "unmown_height_min_m: 0\n"}) {
     why.clear();
     EXPECT_FALSE(r.parse(bad, &why)) << bad;
     EXPECT_FALSE(why.empty()) << bad;
@@ -173,3 +180,59 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   EXPECT_FALSE(r.load("/nonexistent/canopy.yaml", &why));
 }
 
+
+TEST(SimCanopy, UnmownPatchesRaiseTheCanopyOfTheirShareOnly) {
+  // A lawn with a paved strip: the share counts grass cells only, supports stay, pavement and
+  // the mown cells keep their heights, heights lie in the range and vary between patches.
+  auto build = [](const CanopyConfig& c, size_t* raised) {
+    World w(-20, -20, 800, 800, 0.05, Material::Grass);
+    w.seed = 9;
+    w.fillRect(-20, -20, 20, 20, Material::Grass, kCanopy, kCanopy);
+    w.fillRect(-20, -1, 20, 1, Material::Asphalt, 0.0);
+    *raised = w.applyUnmownPatches(c);
+    w.finalize();
+    return w;
+  };
+  CanopyConfig c;
+  size_t raised0 = 0, raised = 0;
+  const World mown = build(c, &raised0);
+  EXPECT_EQ(raised0, 0u);  // the default: the scenario's heights
+  c.unmown_share = 0.2;
+  const World w = build(c, &raised);
+  size_t grass = 0, tall = 0;
+  double hmin = 1, hmax = 0;
+  for (int iy = 0; iy < 800; ++iy)
+    for (int ix = 0; ix < 800; ++ix) {
+      const float support = w.cellHeight(ix, iy) - w.cellCanopy(ix, iy);
+      ASSERT_NEAR(support, mown.cellHeight(ix, iy) - mown.cellCanopy(ix, iy), 1e-4);
+      if (w.cellMaterial(ix, iy) != Material::Grass) {
+        ASSERT_EQ(w.cellHeight(ix, iy), mown.cellHeight(ix, iy));
+        continue;
+      }
+      ++grass;
+      const double h = w.cellCanopy(ix, iy);
+      if (h > kCanopy + 1e-3) {
+        ++tall;
+        hmin = std::min(hmin, h);
+        hmax = std::max(hmax, h);
+      } else {
+        ASSERT_NEAR(h, kCanopy, 1e-3);
+      }
+    }
+  EXPECT_EQ(tall, raised);
+  EXPECT_NEAR(static_cast<double>(tall) / grass, 0.2, 0.005);
+  EXPECT_GE(hmin, c.unmown_height_min_m - 1e-3);
+  EXPECT_LE(hmax, c.unmown_height_max_m + 1e-3);
+  EXPECT_GT(hmax - hmin, 0.02) << "patches differ in height";
+  // a beam straight down onto an unmown cell returns from its raised canopy (opaque top)
+  for (int iy = 0; iy < 800; iy += 7)
+    for (int ix = 0; ix < 800; ix += 7) {
+      if (w.cellCanopy(ix, iy) < 0.079) continue;
+      const double x = -20 + (ix + 0.5) * 0.05, y = -20 + (iy + 0.5) * 0.05;
+      RayHit hit;
+      ASSERT_TRUE(w.raycast(Eigen::Vector3d(x, y, 1.0), Eigen::Vector3d(0, 0, -1), 5.0, &hit));
+      EXPECT_NEAR(hit.range, 1.0 - w.cellHeight(ix, iy), 1e-3);
+      return;
+    }
+  ADD_FAILURE() << "no unmown cell found";
+}

@@ -42,6 +42,11 @@ struct CanopyConfig {
   double tile_joint_grass_leaf_area_index = 1.5;  ///< [m^2/m^2] tufts in the tile joints
   double leaf_projection = 0.5;   ///< G: leaf area projected on the beam (spherical leaf angles)
   double profile_exponent = 1.0;  ///< p: leaf area density grows as (depth below the top)^p
+  /// Share [0, 1] of the grass and dry-grass cells that lie in unmown patches (where the
+  /// mower did not pass: along trees, lawn edges); 0 = the scenarios' mown heights only.
+  double unmown_share = 0.0;
+  double unmown_height_min_m = 0.08;  ///< [m] canopy height range of unmown patches (one
+  double unmown_height_max_m = 0.15;  ///< [m] height per patch, varying smoothly between them)
   /// Leaf area index for a ground material (0 = no canopy volume).
   double leafAreaIndex(Material m) const;
   bool validate(std::string* why) const;
@@ -115,6 +120,11 @@ class World {
   void addPrimitive(const Primitive& p);
   /// The canopy model used at ray time (may be changed after finalize()).
   void setCanopy(const CanopyConfig& c) { canopy_cfg_ = c; }
+  /// Raises the canopy of c.unmown_share of the grass and dry-grass cells (those where a
+  /// patch field of a few metres is highest, so the share is exact) to
+  /// unmown_height_min_m..max_m, one height per patch; supports stay. Returns the cells
+  /// raised. Call finalize() after it.
+  size_t applyUnmownPatches(const CanopyConfig& c);
   const CanopyConfig& canopy() const { return canopy_cfg_; }
   const std::vector<Primitive>& primitives() const { return prims_; }
   /// Must be called after building and before ray casting (builds the acceleration grids).
