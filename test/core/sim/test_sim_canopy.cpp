@@ -180,7 +180,6 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   EXPECT_FALSE(r.load("/nonexistent/canopy.yaml", &why));
 }
 
-
 TEST(SimCanopy, UnmownPatchesRaiseTheCanopyOfTheirShareOnly) {
   // A lawn with a paved strip: the share counts grass cells only, supports stay, pavement and
   // the mown cells keep their heights, heights lie in the range and vary between patches.

@@ -122,8 +122,8 @@ class World {
   void setCanopy(const CanopyConfig& c) { canopy_cfg_ = c; }
   /// Raises the canopy of c.unmown_share of the grass and dry-grass cells (those where a
   /// patch field of a few metres is highest, so the share is exact) to
-  /// unmown_height_min_m..max_m, one height per patch; supports stay. Returns the cells
-  /// raised. Call finalize() after it.
+  /// unmown_height_min_m..max_m, one height per patch; supports stay, and a cell already
+  /// taller keeps its canopy. Returns the cells raised. Call finalize() after it.
   size_t applyUnmownPatches(const CanopyConfig& c);
   const CanopyConfig& canopy() const { return canopy_cfg_; }
   const std::vector<Primitive>& primitives() const { return prims_; }
