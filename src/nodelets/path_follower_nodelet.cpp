@@ -29,12 +29,17 @@ class PathFollowerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_.start(nh, pnh, getName(), "path_follower",
-                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    // Diagnostics start once every member their task reads exists: the sim clock's first
+    // jump fires a ROS timer at once, on another callback thread, while onInit still runs.
+    auto start_diagnostics = [&] {
+      diag_.start(nh, pnh, getName(), "path_follower",
+                  [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    };
     status_pub_ = nh.advertise<std_msgs::String>("follower_status", 1, true);
     if (!readParams(pnh, &config_, &config_error_)) {
       NODELET_ERROR("PathFollower: not started, invalid parameters: %s", config_error_.c_str());
       setStatus("invalid_parameters");
+      start_diagnostics();
       return;
     }
     follower_ = std::make_unique<planning::PathFollower>(config_.follower);
@@ -47,6 +52,7 @@ class PathFollowerNodelet : public nodelet::Nodelet {
     timer_ = nh.createTimer(ros::Duration(1.0 / config_.control_rate_hz), &PathFollowerNodelet::control, this);
     const std::string check = config_.use_cost ? "stops for lethal cells on '" + nh.resolveName("cost") + "'"
                                                : std::string("no cost check");
+    start_diagnostics();
     NODELET_INFO("PathFollower: '%s' -> '%s' at %.1f Hz, lookahead %.2f m, max %.2f m/s, %s",
                  nh.resolveName("path").c_str(), nh.resolveName("cmd_vel").c_str(), config_.control_rate_hz,
                  config_.follower.lookahead_m, config_.follower.max_speed, check.c_str());

@@ -37,10 +37,15 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_.start(nh, pnh, getName(), "sweep_assembler",
-                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    // Diagnostics start once every member their task reads exists: the sim clock's first
+    // jump fires a ROS timer at once, on another callback thread, while onInit still runs.
+    auto start_diagnostics = [&] {
+      diag_.start(nh, pnh, getName(), "sweep_assembler",
+                  [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    };
     if (!readParams(pnh, &config_, &config_error_)) {
       NODELET_ERROR("SweepAssembler: not started, invalid parameters: %s", config_error_.c_str());
+      start_diagnostics();
       return;
     }
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(config_.front.tf_cache_s));
@@ -55,6 +60,7 @@ class SweepAssemblerNodelet : public nodelet::Nodelet {
       if (front_->waiting() > 0) front_->drain(publisher());
     });
     updateSubscription();
+    start_diagnostics();
     NODELET_INFO("SweepAssembler: %s mode, fixed frame '%s', tilt from %s, %s subscription to '%s'",
                  config_.front.assembler.mode.c_str(), config_.front.assembler.fixed_frame.c_str(),
                  config_.front.tilt_source.c_str(), config_.lazy ? "lazy" : "eager",

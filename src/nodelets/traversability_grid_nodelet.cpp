@@ -39,10 +39,15 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_.start(nh, pnh, getName(), "traversability_grid",
-                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    // Diagnostics start once every member their task reads exists: the sim clock's first
+    // jump fires a ROS timer at once, on another callback thread, while onInit still runs.
+    auto start_diagnostics = [&] {
+      diag_.start(nh, pnh, getName(), "traversability_grid",
+                  [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    };
     if (!readParams(pnh, &config_, &error_)) {
       NODELET_ERROR("TraversabilityGrid: not started, invalid parameters: %s", error_.c_str());
+      start_diagnostics();
       return;
     }
     if (!config_.model.empty() && !mlp_.load(config_.model, &model_error_))
@@ -74,6 +79,7 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
     if (!reconfigure_.start(getMTPrivateNodeHandle(), getName(), config_, apply, &why))
       NODELET_ERROR("TraversabilityGrid: no dynamic_reconfigure: %s", why.c_str());
     const std::string classes = mlp_.trained() ? "classes by MLP " + config_.model : "no MLP";
+    start_diagnostics();
     NODELET_INFO("TraversabilityGrid: %d x %d cells of %.3f m, phi %.3f m, robot frame '%s', %s",
                  config_.grid.size_cells, config_.grid.size_cells, config_.grid.resolution_m,
                  config_.grid.phi_m, config_.base_frame.c_str(), classes.c_str());

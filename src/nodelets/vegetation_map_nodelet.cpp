@@ -48,10 +48,15 @@ class VegetationMapNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diag_.start(nh, pnh, getName(), "vegetation_map",
-                [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    // Diagnostics start once every member their task reads exists: the sim clock's first
+    // jump fires a ROS timer at once, on another callback thread, while onInit still runs.
+    auto start_diagnostics = [&] {
+      diag_.start(nh, pnh, getName(), "vegetation_map",
+                  [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); });
+    };
     if (!readParams(pnh, &config_, &error_)) {
       NODELET_ERROR("VegetationMap: not started, invalid parameters: %s", error_.c_str());
+      start_diagnostics();
       return;
     }
     map_ = std::make_unique<VegetationMap>(config_.map);
@@ -92,6 +97,7 @@ class VegetationMapNodelet : public nodelet::Nodelet {
     };
     if (!reconfigure_.start(getMTPrivateNodeHandle(), getName(), tunable, apply, &why))
       NODELET_ERROR("VegetationMap: no dynamic_reconfigure: %s", why.c_str());
+    start_diagnostics();
     NODELET_INFO("VegetationMap: frame '%s', %.2f m voxels, prior %.2f, ray casting %s, map file '%s'%s",
                  config_.map.frame_id.c_str(), config_.map.resolution_m, config_.map.prior,
                  config_.map.ray_casting ? "on" : "off", config_.map_file.c_str(),
