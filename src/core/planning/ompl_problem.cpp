@@ -197,7 +197,16 @@ ob::PlannerPtr OmplProblem::makePlanner(const std::string& name) const {
     return p;
   }
   // OMPL's default BIT* is the k-nearest variant, which must carry that name
-  if (name == "bitstar") return std::make_shared<og::BITstar>(si, "kBITstar");
+  if (name == "bitstar") {
+    auto p = std::make_shared<og::BITstar>(si, "kBITstar");
+    // Graph pruning in OMPL < 1.7 can prune the goal of the current solution, and publishing
+    // that solution then dereferences a pruned vertex (ompl#949, fixed by ompl#1070 in 2023;
+    // Debian 12 and Noetic ship 1.5 / 1.4). Seen here as a nodelet manager SIGSEGV in
+    // BITstar::bestPathFromGoalToStart during a replan. Solves are time-budgeted, so the
+    // unpruned graph's growth is bounded.
+    p->setPruning(false);
+    return p;
+  }
   if (name == "prmstar") return std::make_shared<og::PRMstar>(si);
   return nullptr;
 }
