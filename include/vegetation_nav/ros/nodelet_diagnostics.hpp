@@ -13,6 +13,9 @@ class NodeletDiagnostics {
  public:
   /// Starts the updater of node `node_name` with task `task` calling `fn`. `wall_clock`: update
   /// on wall time (a stage that must report while a bag is paused or /clock has stopped).
+  /// `fn` may run at once, on another callback thread: a ROS timer made before /clock arrives
+  /// fires as soon as the sim clock jumps. Call this once everything `fn` reads exists (last
+  /// in onInit, and before an early return that leaves a reportable error).
   void start(ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& node_name,
              const std::string& task, const diagnostic_updater::TaskFunction& fn,
              const std::string& hardware_id = "none", bool wall_clock = false) {
