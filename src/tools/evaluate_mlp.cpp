@@ -56,6 +56,13 @@ struct EvalCell {
   bool interior, negative;
 };
 
+/// What the height-only threshold needs of a held-out cell.
+struct HeightCell {
+  float abs_height, rel_height;
+  TerrainClass truth;
+  bool interior;
+};
+
 struct Share {
   uint64_t hit = 0, n = 0;
   void add(bool h) {
@@ -496,11 +503,15 @@ int main(int argc, char** argv) {
   // One height value and one threshold, as paper 001's grid has (its Sec. IV, second
   // experiment: the grid "was not able to distinguish the grass from the ground"): fitted on
   // the training patterns' grass and path cells, scored on the held-out scene's interior ones
-  // (balanced: the mean of both recalls).
-  auto heightThreshold = [&](const char* name, float TerrainPattern::*pf, float EvalCell::*cf) {
+  // (balanced: the mean of both recalls). Twice: with this run's grid, and with the paper's
+  // (heights relative to the odometry plane, no per-line ground reference), whose plane
+  // carries the platform's unmodelled pitch and roll.
+  auto heightThreshold = [&](const std::string& name, const std::vector<TerrainPattern>& patterns,
+                             const std::vector<HeightCell>& scene, float TerrainPattern::*pf,
+                             float HeightCell::*cf) {
     std::vector<double> v;
     std::vector<int> y;
-    for (const TerrainPattern& t : train) {
+    for (const TerrainPattern& t : patterns) {
       if (t.label == TerrainClass::NonNavigable) continue;
       v.push_back(t.*pf);
       y.push_back(t.label == TerrainClass::PartiallyNavigable ? 1 : 0);
@@ -508,20 +519,61 @@ int main(int argc, char** argv) {
     RemissionThreshold th;  // a 1-D threshold classifier (the remission baseline's)
     std::string why;
     if (!th.fit(v, y, &why)) {
-      std::fprintf(stderr, "evaluate_mlp: height threshold (%s): %s\n", name, why.c_str());
+      std::fprintf(stderr, "evaluate_mlp: height threshold (%s): %s\n", name.c_str(), why.c_str());
       return;
     }
     Share grass, path;
-    for (const EvalCell& c : cells) {
+    for (const HeightCell& c : scene) {
       if (!c.interior) continue;
       if (c.truth == TerrainClass::PartiallyNavigable) grass.add(th.predict(c.*cf) == 1);
       if (c.truth == TerrainClass::Navigable) path.add(th.predict(c.*cf) == 0);
     }
     std::printf("height_threshold_%s_m: %.4f\nheight_threshold_%s_grass_path_accuracy: %.6f\n",
-                name, th.threshold, name, 0.5 * (grass.value() + path.value()));
+                name.c_str(), th.threshold, name.c_str(), 0.5 * (grass.value() + path.value()));
   };
-  heightThreshold("abs", &TerrainPattern::abs_height, &EvalCell::abs_height);
-  heightThreshold("rel", &TerrainPattern::rel_height, &EvalCell::rel_height);
+  {
+    std::vector<HeightCell> scene;
+    scene.reserve(cells.size());
+    for (const EvalCell& c : cells)
+      scene.push_back({c.abs_height, c.rel_height, c.truth, c.interior});
+    heightThreshold("abs", train, scene, &TerrainPattern::abs_height, &HeightCell::abs_height);
+    heightThreshold("rel", train, scene, &TerrainPattern::rel_height, &HeightCell::rel_height);
+  }
+  if (s.drive.grid.line_ground_reference) {
+    tools::MlpToolSettings paper = s;
+    paper.drive.grid.line_ground_reference = false;
+    paper.quiet = true;
+    std::vector<TerrainPattern> paper_pool;
+    std::vector<HeightCell> scene;
+    std::fprintf(stderr, "the paper's grid (odometry plane): training worlds and held-out world\n");
+    bool ok = true;
+    for (uint64_t ts : train_seeds) {
+      tools::WorldPatterns w;
+      ok = ok && tools::collectWorld(paper, ts, false, remission_range, &w, &err);
+      paper_pool.insert(paper_pool.end(), w.pool.begin(), w.pool.end());
+    }
+    TerrainDriveConfig pc = paper.drive;
+    pc.sim.seed = seed;
+    pc.sim.duration = paper.duration;
+    ok = ok && simulateTerrainCells(
+                   pc,
+                   [&](const TerrainCellSample& c) {
+                     scene.push_back({c.cell.abs_height, c.cell.rel_height, c.truth.cls,
+                                      c.truth.interior()});
+                   },
+                   nullptr, &err);
+    if (!ok) {
+      std::fprintf(stderr, "evaluate_mlp: the paper's grid: %s\n", err.c_str());
+      return 1;
+    }
+    std::vector<TerrainPattern> drawn_paper = drawBalancedPatterns(
+        paper_pool, paper.train_patterns + paper.validation_patterns, paper.mlp.seed);
+    drawn_paper.resize(std::min(paper.train_patterns, drawn_paper.size()));
+    heightThreshold("abs_odometry_plane", drawn_paper, scene, &TerrainPattern::abs_height,
+                    &HeightCell::abs_height);
+    heightThreshold("rel_odometry_plane", drawn_paper, scene, &TerrainPattern::rel_height,
+                    &HeightCell::rel_height);
+  }
 
   // Methods 1 and 2 alone (paper 001): obstacles at index 0, free ground above it.
   Share m1_obst, m2_obst, m1_free, m2_free, m1_grass, m2_grass, neg_ditch, neg_false;
