@@ -5,6 +5,7 @@
 # these are the built-in defaults (a gtest keeps them equal): the canopy top is opaque.
 # config/sim_canopy_turbid.yaml switches the turbid medium on.
 volume: false                           # true = turbid medium (config/sim_canopy_turbid.yaml)
+edge_mixing: false                      # true = footprints mix at lawn edges (config/sim_canopy_edges.yaml)
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf
 dry_grass_leaf_area_index: 2.5          # [m^2/m^2] dry, sparser patches
 tile_joint_grass_leaf_area_index: 1.5   # [m^2/m^2] tufts in tile joints

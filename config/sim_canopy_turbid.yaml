@@ -7,6 +7,7 @@
 # normals/max_residual 0.015 and normals/max_residual_far 0.008 (blade depths scatter grass
 # points ~1 cm in height near the laser; docs/simulator.md, "Grass canopy").
 volume: true
+edge_mixing: false                      # true = footprints mix at lawn edges (config/sim_canopy_edges.yaml)
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf
 dry_grass_leaf_area_index: 2.5          # [m^2/m^2] dry, sparser patches
 tile_joint_grass_leaf_area_index: 1.5   # [m^2/m^2] tufts in tile joints

@@ -11,6 +11,8 @@
 # Per material (905 nm): reflectance (diffuse), variation (+- relative, per patch),
 # incidence_exponent n in cos(alpha)^n (1 = Lambertian, < 1 = volume scattering of a canopy),
 # retro (glass-bead road paint), specular + specular_width (wet lobe), wet_darkening.
+# footprint_max_step [m]: with the canopy's edge_mixing on, a footprint across a lawn edge mixes
+# the parts within this height of its centre into one echo (core/sim/footprint.hpp); 0 = never.
 name: sick_lms291_s05
 beams: 181
 wavelength_nm: 905
@@ -26,6 +28,7 @@ dropout_probability: 0.002
 min_power: 0.001
 beam_divergence_deg: 0.25
 mixed_pixel_min_jump: 0.15
+footprint_max_step: 0.1
 near_range: 3.2
 near_exponent: 4.5
 remission_max: 8000

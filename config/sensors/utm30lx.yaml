@@ -17,6 +17,7 @@ dropout_probability: 0.002
 min_power: 0.004
 beam_divergence_deg: 0.1
 mixed_pixel_min_jump: 0.15
+footprint_max_step: 0.1
 near_range: 1.5
 near_exponent: 3.5
 remission_max: 12000

@@ -547,6 +547,9 @@ int main(int argc, char** argv) {
   std::printf(
       "sweeps_misaligned: %llu\n",
       static_cast<unsigned long long>(info.sweeps_misaligned + test_info.sweeps_misaligned));
+  // Returns across a lawn edge (any range): no single truth, so in neither class.
+  std::printf("test_returns_mixed_footprint: %llu\n",
+              static_cast<unsigned long long>(test_info.returns_mixed_footprint));
   std::printf("svm_log2_l: %g\nsvm_log2_c: %g\nsvm_cv_accuracy: %.6f\nsvm_cv_log_loss: %.6g\n",
               svm->log2L(), svm->log2C(), svm->cvAccuracy(), svm->cvLogLoss());
   std::printf("svm_support_vectors: %zu\nsvm_training_samples: %zu\n", svm->supportVectors(),

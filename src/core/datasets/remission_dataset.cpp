@@ -1,5 +1,6 @@
 #include "vegetation_nav/core/datasets/remission_dataset.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -61,7 +62,20 @@ class SweepSink : public sim::SimSink {
  private:
   void process(const PosedScan& line, const sim::SimScan& s) {
     if (!front_ || done()) return;
-    truth_.add(s.scan.stamp, s.truth_material, s.scan.ranges);
+    // A footprint across a lawn edge returns a mix of both materials: it has no single truth,
+    // and scoring it as its centre's material would count the edge as the classifier's error.
+    const std::vector<Material>* truth = &s.truth_material;
+    if (std::find(s.truth_mixed_footprint.begin(), s.truth_mixed_footprint.end(), 1) !=
+        s.truth_mixed_footprint.end()) {
+      masked_ = s.truth_material;
+      for (std::size_t i = 0; i < masked_.size() && i < s.truth_mixed_footprint.size(); ++i)
+        if (s.truth_mixed_footprint[i] && masked_[i] != Material::None) {
+          masked_[i] = Material::None;
+          ++info_->returns_mixed_footprint;
+        }
+      truth = &masked_;
+    }
+    truth_.add(s.scan.stamp, *truth, s.scan.ranges);
     if (front_->addScan(line, &sweep_)) deliver(sweep_);
   }
   void deliver(const Sweep& sw) {
@@ -82,6 +96,7 @@ class SweepSink : public sim::SimSink {
   TruthRows truth_;
   Sweep sweep_;
   std::vector<Material> truth_points_;
+  std::vector<Material> masked_;
 };
 
 }  // namespace

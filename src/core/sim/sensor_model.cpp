@@ -42,6 +42,7 @@ std::vector<std::pair<std::string, double*>> numericKeys(LaserSensorConfig* s) {
       {"min_power", &s->min_power},
       {"beam_divergence_deg", &s->beam_divergence_deg},
       {"mixed_pixel_min_jump", &s->mixed_pixel_min_jump},
+      {"footprint_max_step", &s->footprint_max_step},
       {"near_range", &s->near_range},
       {"near_exponent", &s->near_exponent},
       {"remission_max", &s->remission_max},
@@ -107,6 +108,8 @@ bool LaserSensorConfig::validate(std::string* why) const {
   if (!(dropout_probability >= 0 && dropout_probability < 1)) return bad("dropout in [0,1)");
   if (!(min_power >= 0)) return bad("min_power must be >= 0");
   if (!(beam_divergence_deg >= 0 && mixed_pixel_min_jump > 0)) return bad("mixed pixel params");
+  if (!(footprint_max_step >= 0 && footprint_max_step <= 1))
+    return bad("footprint_max_step must be in [0, 1] m");
   if (!(near_range > 0 && near_exponent > 2)) return bad("need near_range > 0, near_exponent > 2");
   if (!(remission_max > 0 && remission_gain > 0)) return bad("remission_max, _gain must be > 0");
   if (!(remission_noise >= 0 && remission_floor >= 0)) return bad("remission noise must be >= 0");

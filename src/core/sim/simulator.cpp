@@ -5,6 +5,7 @@
 #include <tuple>
 #include <variant>
 
+#include "vegetation_nav/core/sim/footprint.hpp"
 #include "vegetation_nav/core/sim/simulator.hpp"
 
 #include "drive.hpp"
@@ -476,6 +477,7 @@ bool Simulator::runDriven(SimSink& sink, Drive* drive,
     s.truth_material.assign(beams, Material::None);
     s.truth_range.assign(beams, std::numeric_limits<float>::quiet_NaN());
     s.truth_incidence.assign(beams, std::numeric_limits<float>::quiet_NaN());
+    s.truth_mixed_footprint.assign(beams, 0);
     std::vector<double> exp_rem(beams, 0.0), rng_true(beams, -1.0);
     for (int i = 0; i < beams; ++i) {
       const double tb = stamp + i * tinc;
@@ -489,11 +491,11 @@ bool Simulator::runDriven(SimSink& sink, Drive* drive,
       s.truth_material[i] = h.material;
       s.truth_range[i] = static_cast<float>(h.range);
       s.truth_incidence[i] = static_cast<float>(inc);
-      const double p = relativePower(
-          S, effectiveReflectance(S.of(h.material), inc, h.variation, h.wetness), h.range);
-      if (p < S.min_power) continue;  // too little light came back: no return
-      rng_true[i] = h.range;
-      exp_rem[i] = remissionFromPower(S, p);
+      const FootprintEcho echo = footprintEcho(world, S, map_T_laser.translation(), d, h, inc);
+      if (echo.power < S.min_power) continue;  // too little light came back: no return
+      s.truth_mixed_footprint[i] = echo.mixed ? 1 : 0;
+      rng_true[i] = echo.range;
+      exp_rem[i] = remissionFromPower(S, echo.power);
     }
     // mixed pixels: the footprint straddles a depth edge between neighbouring beams
     const double p_mix =

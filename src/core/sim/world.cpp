@@ -254,13 +254,14 @@ bool CanopyConfig::parse(const std::string& text, std::string* err) {
   auto keys = canopyKeys(&next);
   std::string e;
   for (const auto& kv : f.values()) {
-    if (kv.first == "volume") {
+    if (kv.first == "volume" || kv.first == "edge_mixing") {
+      bool* flag = kv.first == "volume" ? &next.volume : &next.edge_mixing;
       if (kv.second == "true" || kv.second == "1") {
-        next.volume = true;
+        *flag = true;
       } else if (kv.second == "false" || kv.second == "0") {
-        next.volume = false;
+        *flag = false;
       } else {
-        e = "volume must be true or false, not '" + kv.second + "'";
+        e = kv.first + " must be true or false, not '" + kv.second + "'";
         break;
       }
       continue;
@@ -298,6 +299,7 @@ std::string CanopyConfig::toString() const {
   std::ostringstream os;
   os.precision(10);
   os << "volume: " << (volume ? "true" : "false") << "\n";
+  os << "edge_mixing: " << (edge_mixing ? "true" : "false") << "\n";
   for (const auto& kv : canopyKeys(&copy)) os << kv.first << ": " << *kv.second << "\n";
   return os.str();
 }

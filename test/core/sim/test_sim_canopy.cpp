@@ -158,6 +158,13 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   EXPECT_EQ(u.toString(), t.toString());
   t.volume = false;
   EXPECT_EQ(t.toString(), CanopyConfig().toString());
+  // the edges file: the defaults with footprint mixing at lawn edges
+  CanopyConfig ed;
+  ASSERT_TRUE(ed.load("../config/sim_canopy_edges.yaml", &why)) << why;
+  EXPECT_TRUE(ed.edge_mixing);
+  EXPECT_FALSE(CanopyConfig().edge_mixing);
+  ed.edge_mixing = false;
+  EXPECT_EQ(ed.toString(), CanopyConfig().toString());
   CanopyConfig r;
   ASSERT_TRUE(r.parse(r.toString(), &why)) << why;
   EXPECT_EQ(r.toString(), CanopyConfig().toString());
@@ -167,7 +174,8 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   EXPECT_DOUBLE_EQ(r.leafAreaIndex(Material::Grass), 3.0);
   EXPECT_DOUBLE_EQ(r.leafAreaIndex(Material::Asphalt), 0.0);
   const CanopyConfig before = r;
-  for (const char* bad : {"grass_lai: 3\n", "volume: maybe\n", "leaf_projection: 0\n",
+  for (const char* bad : {"grass_lai: 3\n", "volume: maybe\n", "edge_mixing: 2\n",
+                          "leaf_projection: 0\n",
                           "grass_leaf_area_index: -1\n", "profile_exponent: nan\n",
                           "dry_grass_leaf_area_index: x\n", "unmown_share: 1.5\n",
                           "unmown_height_min_m: 0.2\n", "unmown_height_max_m: 0.3\n",

@@ -46,9 +46,12 @@ struct SimSweepInfo {
   double angle_min = 0.0, angle_increment = 0.0;  ///< [rad] of the scan lines
   uint64_t scans = 0, sweeps = 0;
   uint64_t sweeps_misaligned = 0;  ///< sweeps whose rows could not be matched to truth (dropped)
+  /// returns whose footprint straddled a lawn edge: no single truth, given Material::None
+  uint64_t returns_mixed_footprint = 0;
 };
 
-/// Receives one sweep and, per point, the material its beam truly hit.
+/// Receives one sweep and, per point, the material its beam truly hit (None where the
+/// footprint straddled a lawn edge: such a return belongs to neither class).
 using SimSweepCallback = std::function<void(const Sweep&, const std::vector<Material>&)>;
 
 bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_sweep,

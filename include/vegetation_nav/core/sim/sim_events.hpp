@@ -23,6 +23,9 @@ struct SimScan {
   std::vector<Material> truth_material;  ///< per beam: what the beam hit (None = no return)
   std::vector<float> truth_range;        ///< [m] per beam: noise-free range (NaN = no hit)
   std::vector<float> truth_incidence;    ///< [rad] per beam: true angle beam vs surface normal
+  /// per beam: 1 = the footprint straddled a lawn edge: the return mixes both sides, so
+  /// truth_material (the centre's) is not the whole story (core/sim/footprint.hpp)
+  std::vector<uint8_t> truth_mixed_footprint;
 };
 
 /// XSens MTi sample in base_link-aligned axes (z up, gravity included: a_z ~ +9.81 at rest).
