@@ -9,9 +9,7 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kRing = 8;  // samples on a ring at 70 % of the cone's radius, plus the centre
 
-bool mixesOnGround(Material m) {
-  return isVegetation(m) || isStreet(m) || m == Material::Soil;
-}
+bool mixesOnGround(Material m) { return isVegetation(m) || isStreet(m) || m == Material::Soil; }
 }  // namespace
 
 FootprintEcho footprintEcho(const World& world, const LaserSensorConfig& s,
@@ -23,8 +21,7 @@ FootprintEcho footprintEcho(const World& world, const LaserSensorConfig& s,
       s, effectiveReflectance(s.of(c.material), incidence, c.variation, c.wetness), c.range);
   const double half_angle = 0.5 * s.beam_divergence_deg * kDeg;
   if (!world.canopy().edge_mixing || !(s.footprint_max_step > 0 && half_angle > 0) ||
-      c.normal.z() < 0.8 ||
-      !mixesOnGround(c.material) || d.z() > -1e-3)
+      c.normal.z() < 0.8 || !mixesOnGround(c.material) || d.z() > -1e-3)
     return e;
   const Eigen::Vector3d p = o + d * c.range;
   const Eigen::Vector3d e1 = d.unitOrthogonal(), e2 = d.cross(e1);

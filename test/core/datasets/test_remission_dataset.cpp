@@ -46,7 +46,8 @@ TEST(RemissionDataset, LawnEdgeReturnsHaveNoClass) {
 
   c.canopy_file.clear();
   SimSweepInfo plain;
-  ASSERT_TRUE(simulateSweeps(c, [](const Sweep&, const std::vector<Material>&) {}, &plain, &err))
+  ASSERT_TRUE(simulateSweeps(
+      c, [](const Sweep&, const std::vector<Material>&) {}, &plain, &err))
       << err;
   EXPECT_EQ(plain.returns_mixed_footprint, 0u);
   EXPECT_EQ(plain.scans, info.scans);

@@ -23,8 +23,8 @@ struct FootprintEcho {
 /// The echo of the footprint of the beam `origin + t * dir` (unit `dir`) whose centre hit is
 /// `centre` (from World::raycast) at `incidence` [rad]. A footprint off lawn edges, or any
 /// footprint when the world's CanopyConfig::edge_mixing is off, returns the centre's values
-/// with mixed = false; one across an edge casts its parts. Only ground hits mix (a normal within ~37°
-/// of vertical, a ground material); parts of the footprint more than `footprint_max_step` m
+/// with mixed = false; one across an edge casts its parts. Only ground hits mix (a normal within
+/// ~37° of vertical, a ground material); parts of the footprint more than `footprint_max_step` m
 /// above or below the centre's surface are left to the depth-edge model.
 FootprintEcho footprintEcho(const World& world, const LaserSensorConfig& sensor,
                             const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,

@@ -43,8 +43,8 @@ struct LaserSensorConfig {
   double min_power = 0.0015;  ///< detection threshold on P/P_ref (sets the max range per target)
   double beam_divergence_deg = 0.25;   ///< footprint; mixed pixel probability at depth edges
   double mixed_pixel_min_jump = 0.15;  ///< [m] depth jump between neighbours that can mix
-  /// [m] the footprint on the ground: parts within this height of the centre's surface mix
-  /// into one echo (lawn edges, tile joints; core/sim/footprint.hpp); 0 = the centre alone
+  /// [m] with the canopy's edge_mixing on, the parts of a footprint across a lawn edge within
+  /// this height of the centre's surface mix into one echo (core/sim/footprint.hpp); 0 = never
   double footprint_max_step = 0.1;
   double near_range = 3.2;             ///< [m] Rn: the near-range response reaches 1/2 here
   double near_exponent = 4.5;          ///< k: how steeply the response rises below Rn
