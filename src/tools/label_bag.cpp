@@ -243,10 +243,15 @@ int main(int argc, char** argv) {
     if (no_tf > 0) std::cerr << "last tf problem: " << front.lastError() << "\n";
   }
 
-  std::size_t agree = 0, joints_street = 0;
+  std::size_t agree = 0, joints_street = 0, no_class = 0;
   std::map<std::pair<int, int>, std::size_t> confusion;  // (label, material) of disagreements
   for (const auto& s : samples) {
     const Material m = s.tag < truth.size() ? truth[s.tag] : Material::None;
+    // A return across a lawn edge (--canopy with edge_mixing) has no truth class: not scored.
+    if (m == Material::None) {
+      ++no_class;
+      continue;
+    }
     const bool ok = s.sample.label == 1 ? isVegetation(m) : isStreet(m);
     agree += ok;
     if (!ok) ++confusion[{s.sample.label, int(m)}];
@@ -260,12 +265,13 @@ int main(int argc, char** argv) {
                 << kv.first.second << ": " << kv.second << "\n";
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const std::size_t scored = samples.size() - no_class;
   if (sim_mode)
-    std::cout << "label_agreement: " << (samples.empty() ? 0.0 : double(agree) / samples.size())
-              << "\n"
+    std::cout << "label_agreement: " << (scored == 0 ? 0.0 : double(agree) / scored) << "\n"
               << "label_agreement_tile_joints_as_paved: "
-              << (samples.empty() ? 0.0 : double(agree + joints_street) / samples.size()) << "\n"
-              << "samples_street_on_tile_joint_grass: " << joints_street << "\n";
+              << (scored == 0 ? 0.0 : double(agree + joints_street) / scored) << "\n"
+              << "samples_street_on_tile_joint_grass: " << joints_street << "\n"
+              << "samples_without_truth_class: " << no_class << "\n";
   std::cout << "samples_vegetation: " << lst.kept_vegetation << "\n"
             << "samples_street: " << lst.kept_street << "\n"
             << "share_kept: " << lst.shareKept() << "\n"
