@@ -8,8 +8,8 @@
 #include <random>
 
 #include "sweep_test_world.hpp"
-#include "vegetation_nav/core/sweep/normals.hpp"
 #include "vegetation_nav/core/sim/sim_events.hpp"
+#include "vegetation_nav/core/sweep/normals.hpp"
 #include "vegetation_nav/core/sweep/sweep_assembler.hpp"
 
 using namespace vegetation_nav;
@@ -206,18 +206,22 @@ TEST(Normals, StepWindowsGetNoIncidenceRatherThanAWrongOne) {
   SweepAssemblerConfig config;
   config.mode = "fixed";
   config.scans_per_sweep = 75;
-  auto run = [&](double max_residual, size_t* missing, size_t* ground_missing, size_t* ground) {
+  auto run = [&](double max_residual, size_t* missing, size_t* ground_missing, size_t* ground,
+                 double max_crease_deg = 0.0) {
     config.normals.max_residual = max_residual;
+    config.normals.max_crease_deg = max_crease_deg;
     const SimRun r = simulate(
         world, config, 150, 0.55, 0.75, [](double) { return -20 * kDeg; }, 0.01, 21, M_PI / 2);
     const auto face = errors(
-        r, [&](const SweepPoint& p) {
+        r,
+        [&](const SweepPoint& p) {
           return std::fabs(p.x - world.curb_x) < 0.01 && p.z > 0.02 && p.z < 0.1;
         },
         missing);
     *ground_missing = 0;
-    *ground = errors(r, [&](const SweepPoint& p) { return p.x < world.curb_x - 0.5; },
-                     ground_missing).size();
+    *ground = errors(
+                  r, [&](const SweepPoint& p) { return p.x < world.curb_x - 0.5; }, ground_missing)
+                  .size();
     return face;
   };
   size_t missing_off = 0, missing_on = 0, gm_off = 0, gm_on = 0, g_off = 0, g_on = 0;
@@ -236,6 +240,13 @@ TEST(Normals, StepWindowsGetNoIncidenceRatherThanAWrongOne) {
   EXPECT_GT(missing_on, missing_off);
   // flat ground away from the curb keeps its incidence
   EXPECT_LT(static_cast<double>(gm_on), 0.05 * (g_on + gm_on));
+  // The crease test alone (no residual limit) refuses most of these windows too.
+  size_t missing_crease = 0, gm_crease = 0, g_crease = 0;
+  const auto crease = run(0.0, &missing_crease, &gm_crease, &g_crease, 40.0);
+  std::cout << "crease test alone: " << wrong(crease) << " of " << crease.size() << " wrong ("
+            << missing_crease << " refused); ground refused " << gm_crease << "\n";
+  EXPECT_LT(wrong(crease), wrong(off) / 2);
+  EXPECT_LT(static_cast<double>(gm_crease), 0.05 * (g_crease + gm_crease));
 }
 
 TEST(Normals, StandingFixedTiltScannerGivesNoNormalNotGarbage) {
@@ -281,6 +292,75 @@ TEST(Normals, ResidualLimitFallsWithRange) {
   EXPECT_EQ(estimated(flat, 5.0f), 81u);
 }
 
+namespace {
+// Street (z = 0) up to x = 0.12 m, then the foot of a near-vertical face rising 1.2 cm per
+// beam: the beams at and before the foot see a window whose compromise plane passes the
+// residual test. `across` puts the face between scan lines instead of along them.
+Sweep stepFootSweep(bool across) {
+  return gridSweep(9, 9, 2.5f, [across](uint32_t s, uint32_t b) {
+    const uint32_t along = across ? s : b, other = across ? b : s;
+    const float k = along > 4 ? static_cast<float>(along - 4) : 0.f;
+    const float a = 0.03f * std::min<uint32_t>(along, 4) + 0.002f * k, z = 0.012f * k;
+    const float o = 0.05f * other;
+    return across ? Eigen::Vector3f(o, a, z) : Eigen::Vector3f(a, o, z);
+  });
+}
+}  // namespace
+
+TEST(Normals, CreaseTestRefusesTheFootOfAStep) {
+  const std::vector<Eigen::Vector3f> origins(9, Eigen::Vector3f(-1.5f, 0.2f, 2.f));
+  NormalConfig c;  // turbid-canopy residual limits: the foot's RMS passes them
+  c.max_residual = 0.015;
+  c.max_residual_far = 0.008;
+  c.max_crease_deg = 0;  // off (the default); on at 40 deg below
+  c.scan_stride = 1;     // the automatic stride would widen the window across lines
+  for (const bool across : {false, true}) {
+    SCOPED_TRACE(across ? "step across lines" : "step along the line");
+    const Sweep sweep = stepFootSweep(across);
+    const size_t foot = 4 * 9 + 4;  // the last street point (centre of the grid)
+    std::vector<Eigen::Vector3f> normals;
+    NormalStats off_stats, on_stats;
+    estimateNormals(sweep, origins, {}, c, &normals, &off_stats);
+    ASSERT_FALSE(std::isnan(normals[foot].x()));  // without the test: a normal, and wrong
+    EXPECT_LT(std::fabs(normals[foot].z()), std::cos(10 * kDeg));
+    NormalConfig crease = c;
+    crease.max_crease_deg = 40;
+    estimateNormals(sweep, origins, {}, crease, &normals, &on_stats);
+    EXPECT_TRUE(std::isnan(normals[foot].x()));
+    EXPECT_GT(on_stats.creased, 0u);
+    EXPECT_EQ(on_stats.estimated + on_stats.creased, off_stats.estimated);
+    // Far from the step (two beams or lines away from any face point) nothing is refused.
+    for (uint32_t s = 0; s < 9; ++s)
+      for (uint32_t b = 0; b < 9; ++b) {
+        const uint32_t along = across ? s : b;
+        if (along <= 1) {
+          EXPECT_FALSE(std::isnan(normals[s * 9 + b].x())) << s << " " << b;
+        }
+      }
+  }
+}
+
+TEST(Normals, CreaseTestKeepsRoughFlatGround) {
+  // Grass-like scatter: heights +-1 cm at random on a flat patch seen from 2.5 m.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> h(-0.01f, 0.01f);
+  const Sweep sweep = gridSweep(40, 40, 2.5f, [&](uint32_t s, uint32_t b) {
+    return Eigen::Vector3f(0.03f * b, 0.05f * s, h(rng));
+  });
+  const std::vector<Eigen::Vector3f> origins(40, Eigen::Vector3f(-1.5f, 1.0f, 2.f));
+  NormalConfig c;
+  c.max_residual = 0.015;
+  c.max_residual_far = 0.008;
+  c.max_crease_deg = 0;
+  NormalStats off_stats, on_stats;
+  std::vector<Eigen::Vector3f> normals;
+  estimateNormals(sweep, origins, {}, c, &normals, &off_stats);
+  c.max_crease_deg = 40;
+  estimateNormals(sweep, origins, {}, c, &normals, &on_stats);
+  ASSERT_GT(off_stats.estimated, 1500u);
+  EXPECT_LT(static_cast<double>(on_stats.creased), 0.02 * off_stats.estimated);
+}
+
 TEST(Normals, InvalidConfigIsRefused) {
   NormalConfig c;
   std::string why;
@@ -300,4 +380,9 @@ TEST(Normals, InvalidConfigIsRefused) {
   c = NormalConfig();
   c.max_residual_far = std::nan("");
   EXPECT_FALSE(c.validate(&why));
+  for (const double bad : {-1.0, 91.0, std::nan("")}) {
+    c = NormalConfig();
+    c.max_crease_deg = bad;
+    EXPECT_FALSE(c.validate(&why)) << bad;
+  }
 }

@@ -58,6 +58,19 @@ struct NormalConfig {
   /// the grass coverage to the wrong incidences of curb faces), 0.9963 at 0.008; seed 3 0.9913
   /// (0.9978 at 0.006, but recall 0.9941): not yet good enough to be the default.
   double max_residual_far = 0.0;
+  /// [deg] Reject a fit where one half of the window (the neighbours on one side of the point
+  /// along its scan line, or on one side across lines; each half includes the point's own
+  /// column or line) has a plane whose normal differs from the whole window's by more than
+  /// this: a step inside the window that passes max_residual. The bottom of a curb face seen
+  /// head-on with the street before it is the case: the face adds only 1-2 cm to the street's
+  /// plane, so the RMS stays at grass level, while the face half fits a plane 50-90 deg off.
+  /// On grass a half's plane strays less (turbid canopy at 2-3 m: 0.4 % of the points beyond
+  /// 40 deg). 0 = off (the default). At 40 on the campus (seed 3, turbid canopy) the curb points
+  /// called vegetation fall 3697 -> 515 and point precision rises 0.9975 -> 0.9997, but the map's
+  /// cell precision does not: curb cells then keep less evidence of their own (their top's
+  /// windows hold the step too) and a few lawn returns shifted by the localization error decide
+  /// them (opaque canopy, seed 3: 0.99575 -> 0.99469). docs/sweep_assembler.md.
+  double max_crease_deg = 0.0;
 
   bool validate(std::string* why) const;
   void visit(ConfigVisitor& v);  ///< names, ranges and docs of the fields
@@ -70,6 +83,7 @@ struct NormalStats {
   uint64_t degenerate = 0;     ///< neighbours (nearly) collinear (min_planarity)
   uint64_t in_scan_plane = 0;  ///< neighbours all in one scan plane (min_out_of_plane)
   uint64_t rough = 0;          ///< neighbours off their plane by more than max_residual (RMS)
+  uint64_t creased = 0;        ///< a half-window's plane off the window's by > max_crease_deg
   int scan_stride_used = 1;    ///< stride of the last sweep
 };
 
