@@ -14,6 +14,7 @@ occupied_threshold: 0.5  # occupancy above this: the voxel is part of a surface 
 ray_casting: false  # free space along every beam from its line's origin
 max_range: 30  # [m] farther points are not inserted as hits [0, 10000]
 max_ray_length: 30  # [m] free space is cleared at most this far from the laser [0, 10000]
+transition_guard: true  # points next to a class change along their scan line give no vegetation evidence
 surface_min_gap: 0.2  # [m] unoccupied gap that separates two surface patches of a column [0, 100]
 sub_voxel_heights: true  # step and obstacle tests on the points' mean heights per column, not voxel centres
 obstacle_min_height: 0.25  # [m] a drivable patch this tall is an obstacle [0, 100]

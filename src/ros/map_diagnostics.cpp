@@ -25,6 +25,7 @@ void addMapDiagnostics(const VegetationMapStats& s, std::size_t nodes, const TfW
   stat->add("points", s.points);
   stat->add("points_inserted", s.points_inserted);
   stat->add("points_no_evidence", s.points_no_evidence);
+  stat->add("points_at_transition", s.points_at_transition);
   stat->add("points_invalid", s.points_invalid);
   stat->add("points_bad_probability", s.points_bad_probability);
   stat->add("points_beyond_range", s.points_beyond_range);

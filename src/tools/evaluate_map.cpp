@@ -661,9 +661,11 @@ int main(int argc, char** argv) {
   std::printf("%s", point_border.report("point_border_").c_str());
   std::printf("map_leaves: %zu\nmap_bytes_per_voxel: %.2f\n", map.tree().getNumLeafNodes(),
               map.bytesPerVoxel());
-  std::printf("map_points_inserted: %llu\nmap_points_no_evidence: %llu\n",
+  std::printf("map_points_inserted: %llu\nmap_points_no_evidence: %llu\n"
+              "map_points_at_transition: %llu\n",
               static_cast<unsigned long long>(ms.points_inserted),
-              static_cast<unsigned long long>(ms.points_no_evidence));
+              static_cast<unsigned long long>(ms.points_no_evidence),
+              static_cast<unsigned long long>(ms.points_at_transition));
   std::printf("time_model_s: %.1f\ntime_drive_s: %.1f\ntime_classify_s: %.2f\n"
               "time_insert_s: %.2f\ntime_layers_s: %.2f\ntime_score_s: %.1f\n",
               t_model - t0, t_drive - t_model, t_classify, t_insert, t_layers, t_end - t_drive);

@@ -657,6 +657,7 @@ int main(int argc, char** argv) {
     fig.line("map_sweeps_latest_pose: %llu", (unsigned long long)mapping->sweepsLatestPose());
     fig.line("map_points_inserted: %llu", (unsigned long long)ms.points_inserted);
     fig.line("map_points_no_evidence: %llu", (unsigned long long)ms.points_no_evidence);
+    fig.line("map_points_at_transition: %llu", (unsigned long long)ms.points_at_transition);
     fig.line("map_leaves: %zu", map->tree().getNumLeafNodes());
     fig.line("map_bytes_per_voxel: %.2f", map->bytesPerVoxel());
     fig.line("map_grid_cells: %d x %d", layers.vegetation.sizeX(), layers.vegetation.sizeY());

@@ -118,7 +118,8 @@ struct VegetationMap::Buffers {
   std::vector<uint32_t> hit_order;  ///< hits by ascending z (sub-voxel height tracking)
   std::vector<octomap::OcTreeKey> changed;
   std::vector<Eigen::Vector3d> origins;
-  KeyMap dirty_set;               ///< dirty tiles (tx | ty << 16), deduplicated
+  std::vector<char> at_transition;  ///< per point of the sweep (transition_guard)
+  KeyMap dirty_set;                 ///< dirty tiles (tx | ty << 16), deduplicated
   std::vector<uint64_t> dirty_tiles;
   struct Entry {
     uint64_t sort;  ///< column << 16 | z
@@ -138,7 +139,8 @@ void VegetationMapConfig::visit(ConfigVisitor& v) {
   v.field("vegetation_clamp_max", &vegetation_clamp_max, 0.0, 1.0 - 1e-12,
           "upper clamp of the posterior P(v)");
   v.field("prob_hit", &prob_hit, 0.5, 1.0, "OctoMap sensor model: occupancy probability of a hit");
-  v.field("prob_miss", &prob_miss, 0.0, 0.5, "OctoMap sensor model: occupancy probability of a miss");
+  v.field("prob_miss", &prob_miss, 0.0, 0.5,
+          "OctoMap sensor model: occupancy probability of a miss");
   v.field("occupancy_clamp_min", &occupancy_clamp_min, 0.0, 0.5, "OctoMap clamping, lower");
   v.field("occupancy_clamp_max", &occupancy_clamp_max, 0.5, 1.0, "OctoMap clamping, upper");
   v.field("occupied_threshold", &occupied_threshold, 0.0, 1.0,
@@ -147,6 +149,8 @@ void VegetationMapConfig::visit(ConfigVisitor& v) {
   v.field("max_range", &max_range_m, 0.0, 1e4, "[m] farther points are not inserted as hits");
   v.field("max_ray_length", &max_ray_length_m, 0.0, 1e4,
           "[m] free space is cleared at most this far from the laser");
+  v.field("transition_guard", &transition_guard,
+          "points next to a class change along their scan line give no vegetation evidence");
   v.field("surface_min_gap", &surface_min_gap_m, 0.0, 100.0,
           "[m] unoccupied gap that separates two surface patches of a column");
   v.field("sub_voxel_heights", &sub_voxel_heights,
@@ -168,7 +172,8 @@ bool VegetationMapConfig::validate(std::string* why) const {
     if (why) *why = w;
     return false;
   };
-  if (!(resolution_m >= 0.01 && resolution_m <= 2.0)) return bad("resolution_m must be in [0.01, 2]");
+  if (!(resolution_m >= 0.01 && resolution_m <= 2.0))
+    return bad("resolution_m must be in [0.01, 2]");
   if (!(prior > 0.0 && prior < 1.0)) return bad("prior must be in (0, 1)");
   if (!(vegetation_clamp_min > 0.0 && vegetation_clamp_min < prior &&
         vegetation_clamp_max > prior && vegetation_clamp_max < 1.0))
@@ -224,8 +229,9 @@ void VegetationMap::applyConfigToTree() {
   tree_->setClampingThresMax(config_.occupancy_clamp_max);
   prior_log_odds_ = logit(config_.prior);
   prior_f_ = static_cast<float>(config_.prior);
-  tree_->setVegetationClamp(static_cast<float>(logit(config_.vegetation_clamp_min) - prior_log_odds_),
-                            static_cast<float>(logit(config_.vegetation_clamp_max) - prior_log_odds_));
+  tree_->setVegetationClamp(
+      static_cast<float>(logit(config_.vegetation_clamp_min) - prior_log_odds_),
+      static_cast<float>(logit(config_.vegetation_clamp_max) - prior_log_odds_));
   occupied_log_odds_ = static_cast<float>(logit(config_.occupied_threshold));
 }
 
@@ -256,8 +262,8 @@ void VegetationMap::reset() {
 }
 
 void VegetationMap::markDirty(int kx, int ky) {
-  const uint64_t tile = static_cast<uint64_t>(kx >> kTileBits) |
-                        (static_cast<uint64_t>(ky >> kTileBits) << 16);
+  const uint64_t tile =
+      static_cast<uint64_t>(kx >> kTileBits) | (static_cast<uint64_t>(ky >> kTileBits) << 16);
   bool inserted;
   buf_->dirty_set.findOrInsert(tile, 0, &inserted);
   if (inserted) buf_->dirty_tiles.push_back(tile);
@@ -343,8 +349,8 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
   b.free_keys.clear();
 
   // Per-line laser origins in the map frame (needed for ray casting only).
-  const bool organized = sweep.beams > 0 &&
-                         static_cast<std::size_t>(sweep.scans) * sweep.beams == sweep.points.size();
+  const bool organized =
+      sweep.beams > 0 && static_cast<std::size_t>(sweep.scans) * sweep.beams == sweep.points.size();
   bool have_origins = organized && sweep.rows.size() == sweep.scans;
   if (have_origins) {
     b.origins.resize(sweep.scans);
@@ -352,6 +358,25 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
       const float* o = sweep.rows[r].origin;
       b.origins[r] = map_T_sweep * Eigen::Vector3d(o[0], o[1], o[2]);
       if (!b.origins[r].allFinite()) have_origins = false;
+    }
+  }
+  // Class changes along each scan line; a point's neighbour is the nearest one with evidence.
+  const bool guard = config_.transition_guard && organized;
+  if (guard) {
+    b.at_transition.assign(sweep.points.size(), 0);
+    for (uint32_t r = 0; r < sweep.scans; ++r) {
+      std::size_t last = sweep.points.size();
+      for (uint32_t c = 0; c < sweep.beams; ++c) {
+        const std::size_t k = static_cast<std::size_t>(r) * sweep.beams + c;
+        const float pv = p_vegetation[k];
+        const SweepPoint& sp = sweep.points[k];
+        if (!(pv >= 0.0f && pv <= 1.0f) || pv == prior_f_ || !std::isfinite(sp.x) ||
+            !std::isfinite(sp.y) || !std::isfinite(sp.z))
+          continue;  // what the insertion below skips has no neighbour role either
+        if (last != sweep.points.size() && (p_vegetation[last] >= 0.5f) != (pv >= 0.5f))
+          b.at_transition[last] = b.at_transition[k] = 1;
+        last = k;
+      }
     }
   }
   const bool cast = config_.ray_casting && have_origins;
@@ -385,8 +410,9 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
       if (origin) {
         const Eigen::Vector3d d = pt - *origin;
         const double n = d.norm();
-        if (n > 0) castRay(*tree_, *origin, *origin + d * (std::min(max_ray, max_range) / n),
-                           &b.free_set, &b.free_keys, &stats_.ray_voxels);
+        if (n > 0)
+          castRay(*tree_, *origin, *origin + d * (std::min(max_ray, max_range) / n), &b.free_set,
+                  &b.free_keys, &stats_.ray_voxels);
       }
       continue;
     }
@@ -398,13 +424,16 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
     ++stats_.points_inserted;
     bool inserted;
     const uint64_t packed = packKey(key);
-    uint32_t* idx = b.hit_index.findOrInsert(packed, static_cast<uint32_t>(b.hits.size()), &inserted);
+    uint32_t* idx =
+        b.hit_index.findOrInsert(packed, static_cast<uint32_t>(b.hits.size()), &inserted);
     if (inserted) b.hits.push_back(HitAcc{packed, 0.0f, 0, 0.0f, 0});
     HitAcc& h = b.hits[*idx];
     h.dz_sum += static_cast<float>(pt.z() - tree_->keyToCoord(key[2]));
     ++h.points;
     if (pv == prior_f_) {
       ++stats_.points_no_evidence;
+    } else if (guard && b.at_transition[k]) {
+      ++stats_.points_at_transition;
     } else {
       const double pc = std::min(std::max(static_cast<double>(pv), 1e-6), 1.0 - 1e-6);
       const float e = static_cast<float>(logit(pc) - prior_log_odds_);
@@ -497,13 +526,13 @@ void VegetationMap::ensureHeights(int kx0, int ky0, int kx1, int ky1) {
       ky1 < height_ky0_ + sy)
     return;
   int nx0, ny0, nx1, ny1;
-  grownKeyWindow(kx0, ky0, kx1, ky1, !heights_.empty(), height_kx0_, height_ky0_, sx, sy, &nx0, &ny0,
-                 &nx1, &ny1);
+  grownKeyWindow(kx0, ky0, kx1, ky1, !heights_.empty(), height_kx0_, height_ky0_, sx, sy, &nx0,
+                 &ny0, &nx1, &ny1);
   const int w = nx1 - nx0 + 1, h = ny1 - ny0 + 1;
   if (heights_.empty()) {
     const double res = tree_->getResolution();
-    heights_ = Grid2D<ColumnHeight>((nx0 - 32768) * res, (ny0 - 32768) * res, res, w, h,
-                                    ColumnHeight());
+    heights_ =
+        Grid2D<ColumnHeight>((nx0 - 32768) * res, (ny0 - 32768) * res, res, w, h, ColumnHeight());
   } else {
     heights_.reshape(nx0 - height_kx0_, ny0 - height_ky0_, w, h);
   }
@@ -546,7 +575,8 @@ void VegetationMap::updateHeights() {
       1, static_cast<int>(std::ceil(config_.surface_min_gap_m / tree_->getResolution() - 1e-9)));
   for (uint32_t i : b.hit_order) {
     const HitAcc& h = b.hits[i];
-    const int kx = static_cast<int>(h.packed & 0xFFFF), ky = static_cast<int>((h.packed >> 16) & 0xFFFF);
+    const int kx = static_cast<int>(h.packed & 0xFFFF),
+              ky = static_cast<int>((h.packed >> 16) & 0xFFFF);
     const int z = static_cast<int>(h.packed >> 32);
     ColumnHeight& c = heights_.at(kx - height_kx0_, ky - height_ky0_);
     auto resetTop = [&] {
@@ -571,10 +601,14 @@ void VegetationMap::updateHeights() {
       resetBottom();
       continue;
     }
-    if (z < c.bottom_key) resetBottom();
-    else if (z == c.bottom_key) mergeMean(&c.bottom_mean, &c.bottom_n, h.dz_sum, h.points, q);
-    if (z == c.top_key) mergeMean(&c.top_mean, &c.top_n, h.dz_sum, h.points, q);
-    else if (z > c.top_key && z <= c.top_key + gap) resetTop();
+    if (z < c.bottom_key)
+      resetBottom();
+    else if (z == c.bottom_key)
+      mergeMean(&c.bottom_mean, &c.bottom_n, h.dz_sum, h.points, q);
+    if (z == c.top_key)
+      mergeMean(&c.top_mean, &c.top_n, h.dz_sum, h.points, q);
+    else if (z > c.top_key && z <= c.top_key + gap)
+      resetTop();
   }
 }
 
@@ -598,7 +632,8 @@ void VegetationMap::extractSurfacesKeys(int kx0, int ky0, int kx1, int ky1,
                                 static_cast<octomap::key_type>(ky1),
                                 static_cast<octomap::key_type>(z_key_max_));
   const unsigned depth = tree_->getTreeDepth();
-  for (auto it = tree_->begin_leafs_bbx(kmin, kmax), end = tree_->end_leafs_bbx(); it != end; ++it) {
+  for (auto it = tree_->begin_leafs_bbx(kmin, kmax), end = tree_->end_leafs_bbx(); it != end;
+       ++it) {
     if (!(it->getLogOdds() > occupied_log_odds_)) continue;
     const octomap::OcTreeKey ik = it.getIndexKey();
     const int n = 1 << (depth - it.getDepth());

@@ -281,6 +281,7 @@ TEST(VegetationOcTree, BatchUpdateMatchesOctomapUpdateNode) {
 
 TEST(VegetationMapSurfaces, TableOverGrassGivesTwoPatches) {
   VegetationMapConfig c;
+  c.transition_guard = false;  // one made-up line through grass and table: evidence of each point
   VegetationMap m(c);
   std::vector<Eigen::Vector3f> pts;
   std::vector<float> p;
@@ -785,4 +786,66 @@ TEST(VegetationMapFile, ConcurrentSavesLeaveOneCompleteFile) {
   int matches = 0;
   for (const auto& m : maps) matches += loaded.tree().identical(m->tree());
   EXPECT_EQ(matches, 1);
+}
+
+namespace {
+// Points 1 m apart along x (one voxel each) on one scan line.
+Sweep spacedLine(std::size_t n) {
+  std::vector<Eigen::Vector3f> pts;
+  for (std::size_t i = 0; i < n; ++i) pts.emplace_back(1.05f + i, 0.05f, 0.05f);
+  return lineSweep(pts);
+}
+int evidenceCount(const VegetationMap& m, std::size_t i) {
+  const VegetationOcTreeNode* n = voxel(m, 1.05 + i, 0.05, 0.05);
+  return n ? n->count() : -1;
+}
+}  // namespace
+
+TEST(VegetationMapTransitionGuard, PointsBesideAClassChangeGiveNoEvidence) {
+  VegetationMap m{VegetationMapConfig()};
+  ASSERT_TRUE(VegetationMapConfig().transition_guard);  // the default
+  ASSERT_TRUE(m.insertSweep(spacedLine(6), {0.9f, 0.9f, 0.9f, 0.1f, 0.1f, 0.1f},
+                            Eigen::Isometry3d::Identity()));
+  const int expected[6] = {1, 1, 0, 0, 1, 1};
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(evidenceCount(m, i), expected[i]) << i;
+  EXPECT_EQ(m.stats().points_at_transition, 2u);
+  EXPECT_EQ(m.stats().points_inserted, 6u);  // still hits: occupancy is kept
+}
+
+TEST(VegetationMapTransitionGuard, AnIsolatedFlipAndItsNeighboursAreDropped) {
+  VegetationMap m{VegetationMapConfig()};
+  m.insertSweep(spacedLine(5), {0.1f, 0.1f, 0.9f, 0.1f, 0.1f}, Eigen::Isometry3d::Identity());
+  const int expected[5] = {1, 0, 0, 0, 1};
+  for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(evidenceCount(m, i), expected[i]) << i;
+  EXPECT_EQ(m.stats().points_at_transition, 3u);
+}
+
+TEST(VegetationMapTransitionGuard, PointsWithoutEvidenceAreSkippedAndOffKeepsAll) {
+  {
+    // the prior point between them does not hide the change: 0 and 2 are neighbours
+    VegetationMap m{VegetationMapConfig()};
+    m.insertSweep(spacedLine(4), {0.9f, 0.5f, 0.1f, 0.1f}, Eigen::Isometry3d::Identity());
+    const int expected[4] = {0, 0, 0, 1};
+    for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(evidenceCount(m, i), expected[i]) << i;
+    EXPECT_EQ(m.stats().points_no_evidence, 1u);
+    EXPECT_EQ(m.stats().points_at_transition, 2u);
+  }
+  {
+    VegetationMapConfig c;
+    c.transition_guard = false;
+    VegetationMap m(c);
+    m.insertSweep(spacedLine(5), {0.1f, 0.1f, 0.9f, 0.1f, 0.1f}, Eigen::Isometry3d::Identity());
+    for (std::size_t i = 0; i < 5; ++i) EXPECT_EQ(evidenceCount(m, i), 1) << i;
+    EXPECT_EQ(m.stats().points_at_transition, 0u);
+  }
+  {
+    // an unorganized cloud has no scan lines: nothing to guard
+    Sweep s = spacedLine(3);
+    s.scans = 0;
+    s.beams = 0;
+    s.rows.clear();
+    VegetationMap m{VegetationMapConfig()};
+    m.insertSweep(s, {0.9f, 0.1f, 0.9f}, Eigen::Isometry3d::Identity());
+    for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(evidenceCount(m, i), 1) << i;
+  }
 }

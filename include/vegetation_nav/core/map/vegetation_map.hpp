@@ -51,6 +51,13 @@ struct VegetationMapConfig {
   double max_range_m = 30.0;
   /// [m] free space is cleared at most this far from the laser along a beam.
   double max_ray_length_m = 30.0;
+  /// Organized sweeps: the two points on either side of a class change along a scan line
+  /// (P(v) >= 0.5 next to < 0.5, points without evidence skipped) are inserted as hits without
+  /// vegetation evidence. Their footprint or their place in the map straddles the border (a
+  /// 10 cm cell beside a 15 cm curb strip gets lawn returns that 2 cm of localization error put
+  /// across it; a footprint across a lawn edge returns a mixed echo), and an isolated flip has
+  /// a change on both sides. Campus seed 3: map precision 0.99575 -> 0.99882 (docs/map.md).
+  bool transition_guard = true;
 
   // --- surfaces and 2D layers
   /// [m] occupied runs in a column separated by at least this much unoccupied space are
@@ -96,6 +103,7 @@ struct VegetationMapStats {
   uint64_t points_outside_map = 0;     ///< outside the octree's addressable cube
   uint64_t points_inserted = 0;        ///< hits
   uint64_t points_no_evidence = 0;     ///< hits with p == prior: occupancy only
+  uint64_t points_at_transition = 0;   ///< hits next to a class change (transition_guard)
   uint64_t voxel_hit_updates = 0;      ///< one per hit voxel per sweep
   uint64_t voxel_free_updates = 0;     ///< one per cleared voxel per sweep
   uint64_t ray_voxels = 0;             ///< voxels traversed by ray casting (before dedup)
