@@ -1,11 +1,9 @@
 # Grass canopy of the simulated world, a turbid medium (sim::CanopyConfig; sources in
 # docs/simulator.md, "Grass canopy"). A beam's first return comes from a blade inside the
 # canopy: gap probability exp(-G * L(depth) / cos(theta)), L the cumulative leaf area index
-# from the top down, leaf area density growing as depth^p. Read by `simulate --canopy FILE`
-# (and evaluate_remission / evaluate_map / label_bag). The turbid medium switched on; everything
-# else is the built-in default (a gtest checks it). With it, run the sweep assembler with
-# normals/max_residual 0.015 and normals/max_residual_far 0.008 (blade depths scatter grass
-# points ~1 cm in height near the laser; docs/simulator.md, "Grass canopy").
+# from the top down, leaf area density growing as depth^p. Since issue 12 these are the
+# built-in defaults (config/sim_canopy.yaml; a gtest keeps the files equal): the file stays for
+# the measurements and commands that name it. config/sim_canopy_opaque.yaml is the canopy before.
 volume: true
 edge_mixing: false                      # true = footprints mix at lawn edges (config/sim_canopy_edges.yaml)
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf

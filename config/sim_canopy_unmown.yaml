@@ -4,9 +4,6 @@
 # from the top down, leaf area density growing as depth^p. Read by `simulate --canopy FILE`
 # (and evaluate_remission / evaluate_map / label_bag). config/sim_canopy_turbid.yaml with 10 % of
 # the lawns in unmown patches of 8-15 cm (a gtest checks that it differs in unmown_share only).
-# With it, run the sweep assembler with normals/max_residual 0.015 and
-# normals/max_residual_far 0.008 (blade depths scatter grass points ~1 cm in height near the
-# laser; docs/simulator.md, "Grass canopy").
 volume: true
 edge_mixing: false                      # true = footprints mix at lawn edges (config/sim_canopy_edges.yaml)
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf

@@ -23,8 +23,8 @@ normals:
   min_neighbors: 5  # fewer gated neighbours: no normal [3, 10000]
   min_planarity: 3  # middle / smallest eigenvalue below this: no normal [1, 1e+06]
   min_out_of_plane: 0.002  # [m] neighbour spread out of the scan plane below this: no normal [0, 1]
-  max_residual: 0.01  # [m] RMS distance of the neighbours from their plane above this (a step; at 1 m, see max_residual_far): no normal; 0 = off [0, 10]
-  max_residual_far: 0  # [m] max_residual at >= 4 m, linear from max_residual at 1 m; 0 = max_residual [0, 10]
+  max_residual: 0.015  # [m] RMS distance of the neighbours from their plane above this (a step; at 1 m, see max_residual_far): no normal; 0 = off [0, 10]
+  max_residual_far: 0.008  # [m] max_residual at >= 4 m, linear from max_residual at 1 m; 0 = max_residual [0, 10]
   max_crease_deg: 0  # [deg] a half-window's plane (one side of the point along or across lines) off the window's by more than this (a step): no normal; 0 = off [0, 90]
 base_frame: "base_link"  # tilt_source tf: the tilt is the pitch of the laser here
 tilt_source: "tf"  # tf: laser pitch in base_frame; joint: tilt_joint from joint_states tf|joint

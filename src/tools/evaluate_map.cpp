@@ -78,7 +78,8 @@ void usage() {
       "  --set NAME=VALUE, --config FILE  sweep_assembler/<param> (e.g.\n"
       "                      sweep_assembler/normals/min_planarity=50) and vegetation_map/<param>,\n"
       "                      for the training drives and the campus drive alike\n"
-      "  --canopy FILE       grass canopy of every simulated world (config/sim_canopy_turbid.yaml)\n"
+      "  --canopy FILE       grass canopy of every simulated world (default: built-in, turbid;\n"
+      "                      config/sim_canopy_opaque.yaml: the opaque canopy top)\n"
       "  --exclude-curb      score curbs neither in the map nor for points (default: curb =\n"
       "                      street, as process_bag)\n");
 }

@@ -92,7 +92,7 @@ void usage(FILE* f) {
       "                        sweep_assembler/..., remission_classifier/...\n"
       "  --config FILE         the same as a key: value file\n"
       "  --canopy FILE         grass canopy of every simulated world\n"
-      "                        (config/sim_canopy_turbid.yaml: turbid medium)\n"
+      "                        (config/sim_canopy_opaque.yaml: opaque top)\n"
       "  --threads N           SVM training threads (default 2)\n"
       "  --max-attitude-rate R [deg/s] do not map scan lines while map -> odom tilts faster\n"
       "                        (default 10; 0 = map all)\n"

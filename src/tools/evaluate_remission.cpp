@@ -62,7 +62,7 @@ void usage() {
                "                      'none' keeps every isStreet/isVegetation material);\n"
                "                      with --labels self it applies to the test set only\n"
                "  --canopy FILE       grass canopy of every simulated world (default: built-in,\n"
-               "                      opaque; config/sim_canopy_turbid.yaml: turbid medium)\n"
+               "                      turbid; config/sim_canopy_opaque.yaml: opaque top)\n"
                "  --set NAME=VALUE, --config FILE  sweep_assembler/<param> for every drive\n"
                "                      (e.g. sweep_assembler/normals/max_residual=0.015)\n");
 }

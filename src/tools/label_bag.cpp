@@ -49,7 +49,7 @@ void usage() {
          "  --wheel-track M --wheelbase M   footprint (default: platform / Pioneer 2AT)\n"
          "  --max-range M         only label points measured within M (default 0 = all)\n"
          "  --duration S          simulator mode: stop after S simulated seconds (0 = all)\n"
-         "  --canopy FILE         simulator mode: grass canopy (config/sim_canopy_turbid.yaml)\n"
+         "  --canopy FILE         simulator mode: grass canopy (config/sim_canopy_opaque.yaml)\n"
          "  bag topics: --scan scan --imu imu/data --odom odom --joint joint_states\n"
          "  scan front end (the SweepAssembler nodelet's parameters, bag and simulator):\n"
          "    --config FILE (a config/sweep_assembler.yaml)  --set NAME=VALUE\n"

@@ -101,7 +101,7 @@ inline const char* sharedUsage() {
          "  --resolution M         grid cell (default 0.05 m)\n"
          "  --max-range M          grid points within M of the robot (default 5 m; 0 = all)\n"
          "  --duration S           simulate only S seconds per world (0 = whole path)\n"
-         "  --canopy FILE          grass canopy (config/sim_canopy_turbid.yaml: turbid medium)\n"
+         "  --canopy FILE          grass canopy (config/sim_canopy_opaque.yaml: opaque top)\n"
          "  --max-residual M --max-residual-far M   the sweeps' normals/max_residual(_far)\n"
          "  --set NAME=VALUE       any TraversabilityGrid parameter (docs/traversability.md),\n"
          "                         e.g. --set line_ground_reference=false; --config FILE.yaml\n"

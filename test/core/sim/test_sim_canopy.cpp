@@ -104,7 +104,8 @@ TEST(SimCanopy, ReportsDepthAndKeepsTheEnvelopeNormal) {
 
 TEST(SimCanopy, OpaqueEnvelopeWhenVolumeIsOff) {
   CanopyConfig c;
-  EXPECT_FALSE(c.volume);  // the default until the campus map keeps its goals with it
+  EXPECT_TRUE(c.volume);  // the default since issue 12 (the map's transition guard)
+  c.volume = false;       // config/sim_canopy_opaque.yaml
   const World w = lawn(3, c);
   for (double inc_deg : {30.0, 60.0, 85.0}) {
     const double inc = inc_deg * kPi / 180;
@@ -147,17 +148,20 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   CanopyConfig f;
   ASSERT_TRUE(f.load("../config/sim_canopy.yaml", &why)) << why;
   EXPECT_EQ(f.toString(), CanopyConfig().toString());
-  // the turbid file differs from the defaults in `volume` only, the unmown one from the turbid
-  // one in `unmown_share` only
-  CanopyConfig t, u;
+  // the turbid file equals the defaults (the turbid medium since issue 12), the opaque one
+  // differs from them in `volume` only, the unmown one from the turbid one in `unmown_share` only
+  CanopyConfig t, u, o;
   ASSERT_TRUE(t.load("../config/sim_canopy_turbid.yaml", &why)) << why;
   ASSERT_TRUE(u.load("../config/sim_canopy_unmown.yaml", &why)) << why;
+  ASSERT_TRUE(o.load("../config/sim_canopy_opaque.yaml", &why)) << why;
   EXPECT_TRUE(t.volume);
+  EXPECT_EQ(t.toString(), CanopyConfig().toString());
   EXPECT_GT(u.unmown_share, 0.0);
   u.unmown_share = t.unmown_share;
   EXPECT_EQ(u.toString(), t.toString());
-  t.volume = false;
-  EXPECT_EQ(t.toString(), CanopyConfig().toString());
+  EXPECT_FALSE(o.volume);
+  o.volume = true;
+  EXPECT_EQ(o.toString(), CanopyConfig().toString());
   // the edges file: the defaults with footprint mixing at lawn edges
   CanopyConfig ed;
   ASSERT_TRUE(ed.load("../config/sim_canopy_edges.yaml", &why)) << why;
@@ -197,10 +201,12 @@ TEST(SimCanopy, UnmownPatchesRaiseTheCanopyOfTheirShareOnly) {
     w.fillRect(-20, -20, 20, 20, Material::Grass, kCanopy, kCanopy);
     w.fillRect(-20, -1, 20, 1, Material::Asphalt, 0.0);
     *raised = w.applyUnmownPatches(c);
+    w.setCanopy(c);
     w.finalize();
     return w;
   };
   CanopyConfig c;
+  c.volume = false;  // the opaque top: a beam ends on the raised canopy's top (checked below)
   size_t raised0 = 0, raised = 0;
   const World mown = build(c, &raised0);
   EXPECT_EQ(raised0, 0u);  // the default: the scenario's heights

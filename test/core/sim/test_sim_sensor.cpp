@@ -32,6 +32,8 @@ class Collect : public SimSink {
       const float r = scan.scan.ranges[i];
       const Material m = scan.truth_material[i];
       if (!std::isfinite(r) || r > 5.0f || !(isVegetation(m) || isStreet(m))) continue;
+      // a footprint across a lawn edge is neither class (as in simulateSweeps' truth)
+      if (i < scan.truth_mixed_footprint.size() && scan.truth_mixed_footprint[i]) continue;
       s.push_back({r, scan.truth_incidence[i], scan.scan.intensities[i], isVegetation(m), m});
     }
   }

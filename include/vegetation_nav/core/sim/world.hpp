@@ -33,10 +33,10 @@ struct Primitive {
 /// 1971; sources and measured effects in docs/simulator.md). The draw is a hash of the world seed
 /// and the 3 mm spot where the beam enters the canopy: blades are static, runs are deterministic.
 struct CanopyConfig {
-  /// true: the turbid medium (config/sim_canopy_turbid.yaml); false (default): the canopy top
-  /// is an opaque surface, the envelope. Off by default until the campus map keeps its goals
-  /// with it (docs/simulator.md, "Grass canopy").
-  bool volume = false;
+  /// true (default): the turbid medium; false (config/sim_canopy_opaque.yaml): the canopy top
+  /// is an opaque surface, the envelope (the simulator before issue 12; docs/simulator.md,
+  /// "Grass canopy").
+  bool volume = true;
   double grass_leaf_area_index = 4.5;             ///< [m^2/m^2] dense mown turf
   double dry_grass_leaf_area_index = 2.5;         ///< [m^2/m^2] dry, sparser patches
   double tile_joint_grass_leaf_area_index = 1.5;  ///< [m^2/m^2] tufts in the tile joints
@@ -49,7 +49,8 @@ struct CanopyConfig {
   double unmown_height_max_m = 0.15;  ///< [m] height per patch, varying smoothly between them)
   /// true: a beam footprint across a lawn edge returns the mix of both sides (core/sim/
   /// footprint.hpp; config/sim_canopy_edges.yaml); false (default): the footprint's centre.
-  /// Off by default until the campus map keeps its goals with it (docs/simulator.md).
+  /// Not yet the default: with the turbid canopy, test_sim_sensor's per-bin threshold check
+  /// (truth incidence) falls to 0.982, which neither alone does (docs/simulator.md).
   bool edge_mixing = false;
   /// Leaf area index for a ground material (0 = no canopy volume).
   double leafAreaIndex(Material m) const;

@@ -45,19 +45,20 @@ struct NormalConfig {
   /// 0.01: on the campus (Powerbot, fixed -20 deg) the outer curb's face seen at 4.5-5 m got
   /// 75-85 deg instead of ~25 deg and 95 % of all false vegetation; on the Pioneer test world
   /// precision went 0.99951 -> 0.99973 with 3 % fewer points classified (docs/map.md).
-  /// With the turbid grass canopy (docs/simulator.md) use 0.015 with max_residual_far 0.008:
-  /// blade depths scatter lawn points near the laser by ~1 cm in height, and 0.01 refused 15 %
-  /// of the self-supervised grass samples at 1-2 m (label_bag seed 1: 9088 with the opaque
-  /// canopy, 7698 with the turbid one at 0.01, 9076 at 0.015).
-  double max_residual = 0.01;
+  /// 0.015 with max_residual_far 0.008 (the defaults since the simulator's grass is a turbid
+  /// canopy, docs/simulator.md; real grass is one): blade depths scatter lawn points near the
+  /// laser by ~1 cm in height, and 0.01 refused 15 % of the self-supervised grass samples at
+  /// 1-2 m (label_bag seed 1: 9088 with the opaque canopy, 7698 with the turbid one at 0.01,
+  /// 9076 at 0.015). The opaque canopy was run at 0.01 everywhere.
+  double max_residual = 0.015;
   /// [m] max_residual for points measured at 4 m or more, linear in range from max_residual at
   /// 1 m (0 = max_residual at all ranges). Grass returns scatter less in height far away
   /// (grazing beams, blade depth along the beam), while a window over a curb face and the
   /// street before it, which the campus laser sees at 4.5-5 m, stays at ~1-1.5 cm RMS.
   /// Turbid canopy: campus seed 1 map precision 0.9748 at 0.01 everywhere (its scatter widens
-  /// the grass coverage to the wrong incidences of curb faces), 0.9963 at 0.008; seed 3 0.9913
-  /// (0.9978 at 0.006, but recall 0.9941): not yet good enough to be the default.
-  double max_residual_far = 0.0;
+  /// the grass coverage to the wrong incidences of curb faces), 0.9963 at 0.008 (0.9997 with
+  /// the map's transition guard).
+  double max_residual_far = 0.008;
   /// [deg] Reject a fit where one half of the window (the neighbours on one side of the point
   /// along its scan line, or on one side across lines; each half includes the point's own
   /// column or line) has a plane whose normal differs from the whole window's by more than
@@ -69,7 +70,8 @@ struct NormalConfig {
   /// called vegetation fall 3697 -> 515 and point precision rises 0.9975 -> 0.9997, but the map's
   /// cell precision does not: curb cells then keep less evidence of their own (their top's
   /// windows hold the step too) and a few lawn returns shifted by the localization error decide
-  /// them (opaque canopy, seed 3: 0.99575 -> 0.99469). docs/sweep_assembler.md.
+  /// them (opaque canopy, seed 3: 0.99575 -> 0.99469; with the map's transition_guard 0.99856).
+  /// docs/sweep_assembler.md.
   double max_crease_deg = 0.0;
 
   bool validate(std::string* why) const;
