@@ -254,10 +254,7 @@ void estimateNormals(const Sweep& sweep, const std::vector<Eigen::Vector3f>& sca
             }
           }
           if constexpr (kCrease) {
-            Moments so_far;
-            so_far.n = n, so_far.sx = sx, so_far.sy = sy, so_far.sz = sz;
-            so_far.sxx = sxx, so_far.sxy = sxy, so_far.sxz = sxz;
-            so_far.syy = syy, so_far.syz = syz, so_far.szz = szz;
+            const Moments so_far{n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
             if (s2 < s) lines_before_s = so_far;
             if (s2 == s) lines_upto_s = so_far;
             all_lines = so_far;
@@ -267,13 +264,8 @@ void estimateNormals(const Sweep& sweep, const std::vector<Eigen::Vector3f>& sca
           if (stats) ++stats->few_neighbors;
           continue;
         }
-        const double inv = 1.0 / n;
-        const double mx = sx * inv, my = sy * inv, mz = sz * inv;
-        const double c00 = sxx * inv - mx * mx, c01 = sxy * inv - mx * my;
-        const double c02 = sxz * inv - mx * mz, c11 = syy * inv - my * my;
-        const double c12 = syz * inv - my * mz, c22 = szz * inv - mz * mz;
-        Eigen::Matrix3d cov;
-        cov << c00, c01, c02, c01, c11, c12, c02, c12, c22;
+        const Eigen::Matrix3d cov =
+            Moments{n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz}.covariance();
         Eigen::Vector3d ev, normal_d;
         if (!smallestEigen(cov, &ev, &normal_d)) {
           if (stats) ++stats->degenerate;
