@@ -360,7 +360,17 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
       if (!b.origins[r].allFinite()) have_origins = false;
     }
   }
-  // Class changes along each scan line; a point's neighbour is the nearest one with evidence.
+  // The two input checks of the insertion loop below, shared with the guard so that a point
+  // the loop refuses (non-finite xyz, p outside [0, 1]) cannot hide a class change either.
+  auto finitePoint = [&](std::size_t k) {
+    const SweepPoint& sp = sweep.points[k];
+    return std::isfinite(sp.x) && std::isfinite(sp.y) && std::isfinite(sp.z);
+  };
+  auto validProbability = [&](std::size_t k) {
+    return p_vegetation[k] >= 0.0f && p_vegetation[k] <= 1.0f;
+  };
+  // Class changes along each scan line; a point's neighbour is the nearest one with evidence
+  // (points beyond max_range or off the tree still take part: they are classified far less).
   const bool guard = config_.transition_guard && organized;
   if (guard) {
     b.at_transition.assign(sweep.points.size(), 0);
@@ -369,10 +379,7 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
       for (uint32_t c = 0; c < sweep.beams; ++c) {
         const std::size_t k = static_cast<std::size_t>(r) * sweep.beams + c;
         const float pv = p_vegetation[k];
-        const SweepPoint& sp = sweep.points[k];
-        if (!(pv >= 0.0f && pv <= 1.0f) || pv == prior_f_ || !std::isfinite(sp.x) ||
-            !std::isfinite(sp.y) || !std::isfinite(sp.z))
-          continue;  // what the insertion below skips has no neighbour role either
+        if (!finitePoint(k) || !validProbability(k) || pv == prior_f_) continue;
         if (last != sweep.points.size() && (p_vegetation[last] >= 0.5f) != (pv >= 0.5f))
           b.at_transition[last] = b.at_transition[k] = 1;
         last = k;
@@ -389,12 +396,12 @@ bool VegetationMap::insertSweep(const Sweep& sweep, const std::vector<float>& p_
   for (std::size_t k = 0; k < sweep.points.size(); ++k) {
     const SweepPoint& sp = sweep.points[k];
     ++stats_.points;
-    if (!std::isfinite(sp.x) || !std::isfinite(sp.y) || !std::isfinite(sp.z)) {
+    if (!finitePoint(k)) {
       ++stats_.points_invalid;
       continue;
     }
     const float pv = p_vegetation[k];
-    if (!(pv >= 0.0f && pv <= 1.0f)) {
+    if (!validProbability(k)) {
       ++stats_.points_bad_probability;
       continue;
     }
