@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "tool_args.hpp"
-#include "vegetation_nav/core/remission/remission_classifier.hpp"
-#include "vegetation_nav/core/learning/svm.hpp"
 #include "vegetation_nav/core/io/training_set.hpp"
+#include "vegetation_nav/core/learning/svm.hpp"
+#include "vegetation_nav/core/remission/remission_classifier.hpp"
 
 using namespace vegetation_nav;
 
@@ -23,6 +23,7 @@ void usage() {
       "usage: train_remission --input SET.csv --output PREFIX [--sensor NAME]\n"
       "         [--mounting NAME] [--max-range M] [--min-probability P] [--threads N]\n"
       "         [--search-samples N] [--train-samples N] [--seed N] [--coarse]\n"
+      "         [--remission-asinh-scale S]\n"
       "         [--log2-l MIN:MAX] [--log2-c MIN:MAX] [--coverage-bins R,I,M]\n"
       "         [--coverage-min-samples N] [--feature-box R0:R1,I0:I1,M0:M1]\n"
       "  SET.csv: header naming at least range,incidence,remission,label (1 = vegetation)\n"
@@ -31,6 +32,9 @@ void usage() {
       "  --search-samples N   stratified subsample for the grid search (3000, 0 = all)\n"
       "  --train-samples N    stratified subsample for the final model (20000, 0 = all)\n"
       "  --coarse             log2 step 2 instead of the paper's full grid\n"
+      "  --remission-asinh-scale S  the SVM sees asinh(remission / S): relative plus floor\n"
+      "                       noise, near and far ranges alike (0, the default: the raw\n"
+      "                       remission; 500 suits the LMS291 model, docs/remission.md)\n"
       "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n"
       "  --coverage-bins R,I,M     bins of the training-coverage mask over the feature box\n"
       "                            (default 16,12,24); points in bins with fewer than\n"
@@ -46,6 +50,7 @@ int main(int argc, char** argv) {
   double max_range = 5.0, min_probability = 0.0;
   SvmTrainConfig tc;
   tc.max_train_samples = 20000;
+  double asinh_scale = 0.0;
   RemissionCoverageConfig cc;
   bool have_box = false;
   double box[3][2] = {{0, 0}, {0, 0}, {0, 0}};
@@ -58,6 +63,8 @@ int main(int argc, char** argv) {
       output = next();
     else if (a == "--sensor")
       sensor = next();
+    else if (a == "--remission-asinh-scale")
+      asinh_scale = vegetation_nav::tools::argDouble(next());
     else if (a == "--mounting")
       mounting = next();
     else if (a == "--max-range")
@@ -85,7 +92,8 @@ int main(int argc, char** argv) {
       if (std::sscanf(v.c_str(), "%lf:%lf,%lf:%lf,%lf:%lf", &box[0][0], &box[0][1], &box[1][0],
                       &box[1][1], &box[2][0], &box[2][1]) != 6 ||
           !(box[0][0] < box[0][1] && box[1][0] < box[1][1] && box[2][0] < box[2][1])) {
-        std::fprintf(stderr, "train_remission: --feature-box wants R0:R1,I0:I1,M0:M1 with min < max\n");
+        std::fprintf(stderr,
+                     "train_remission: --feature-box wants R0:R1,I0:I1,M0:M1 with min < max\n");
         return 2;
       }
       have_box = true;
@@ -165,12 +173,14 @@ int main(int argc, char** argv) {
     // A set outside the box it should lie in is almost always a unit or scale mix-up (degrees
     // for radians, another sensor's remission scale): say so loudly, per axis.
     static const char* kAxis[3] = {"range [m]", "incidence [rad]", "remission"};
-    std::fprintf(stderr,
-                 "train_remission: WARNING: %zu of %zu samples (%.1f %%) lie outside the feature box "
-                 "and are left out:\n",
-                 outside_box, samples.size() - skipped_range - skipped_prob,
-                 100.0 * static_cast<double>(outside_box) /
-                     static_cast<double>(std::max<std::size_t>(1, samples.size() - skipped_range - skipped_prob)));
+    std::fprintf(
+        stderr,
+        "train_remission: WARNING: %zu of %zu samples (%.1f %%) lie outside the feature box "
+        "and are left out:\n",
+        outside_box, samples.size() - skipped_range - skipped_prob,
+        100.0 * static_cast<double>(outside_box) /
+            static_cast<double>(
+                std::max<std::size_t>(1, samples.size() - skipped_range - skipped_prob)));
     for (int k = 0; k < 3; ++k)
       if (outside_axis[k][0] + outside_axis[k][1] > 0)
         std::fprintf(stderr, "  %s: %zu below %g, %zu above %g\n", kAxis[k], outside_axis[k][0],
@@ -193,6 +203,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.5f\n", done, total,
                  g.log2_l, g.log2_c, g.cv_accuracy);
   };
+  tc.feature_asinh_scale = remissionFeatureAsinhScale(asinh_scale);
   auto svm = SvmClassifier::train(X, y, tc, progress, &err);
   if (!svm) {
     std::fprintf(stderr, "train_remission: %s\n", err.c_str());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 
 #include "vegetation_nav/core/sim/world.hpp"
 
@@ -96,11 +97,30 @@ bool scoreBaselines(const std::vector<LabelledPoint>& train, const std::vector<L
     rem.push_back(p.remission);
     y.push_back(p.label);
   }
-  if (!out->threshold.fit(rem, y, err)) return false;
+  if (!out->threshold.fitClassMeans(rem, y, err) || !out->best_threshold.fit(rem, y, err))
+    return false;
+  std::vector<double> near_veg, far_street;
   for (const LabelledPoint& p : test) {
-    const bool truth = p.label == 1, pred = out->threshold.predict(p.remission) == 1;
+    const bool truth = p.label == 1, near = p.range < out->near_range_m;
+    const bool pred = out->threshold.predict(p.remission) == 1;
     out->threshold_all.add(truth, pred);
-    (p.range < out->near_range_m ? out->threshold_near : out->threshold_far).add(truth, pred);
+    (near ? out->threshold_near : out->threshold_far).add(truth, pred);
+    const bool best = out->best_threshold.predict(p.remission) == 1;
+    out->best_threshold_all.add(truth, best);
+    (near ? out->best_threshold_near : out->best_threshold_far).add(truth, best);
+    if (near && truth) near_veg.push_back(p.remission);
+    if (!near && !truth) far_street.push_back(p.remission);
+  }
+  out->near_vegetation_in_far_street = std::numeric_limits<double>::quiet_NaN();
+  if (!near_veg.empty() && !far_street.empty()) {
+    std::sort(far_street.begin(), far_street.end());
+    const auto quantile = [&](double q) {
+      return far_street[static_cast<std::size_t>(q * static_cast<double>(far_street.size() - 1))];
+    };
+    const double lo = quantile(0.05), hi = quantile(0.95);
+    std::size_t in = 0;
+    for (double r : near_veg) in += r >= lo && r <= hi;
+    out->near_vegetation_in_far_street = static_cast<double>(in) / near_veg.size();
   }
   // Baseline 2: the range-difference roughness SVM (Sec. VI-A).
   std::vector<std::vector<double>> Xr;
@@ -111,9 +131,11 @@ bool scoreBaselines(const std::vector<LabelledPoint>& train, const std::vector<L
       yr.push_back(p.label);
     }
   SvmTrainConfig rtc = svm;
-  rtc.log2_step = 2;  // the paper gives no grid for the baseline: the coarse one
+  rtc.feature_asinh_scale.clear();  // other features than the remission SVM's
+  rtc.log2_step = 2;                // the paper gives no grid for the baseline: the coarse one
   rtc.max_search_samples = std::min<std::size_t>(svm.max_search_samples, 1500);
-  rtc.max_train_samples = std::min<std::size_t>(svm.max_train_samples ? svm.max_train_samples : 5000, 5000);
+  rtc.max_train_samples =
+      std::min<std::size_t>(svm.max_train_samples ? svm.max_train_samples : 5000, 5000);
   rtc.log2_c_max = std::min(rtc.log2_c_max, 9);
   std::unique_ptr<SvmClassifier> rough(SvmClassifier::train(Xr, yr, rtc, nullptr, err));
   if (!rough) {
@@ -132,11 +154,19 @@ bool scoreBaselines(const std::vector<LabelledPoint>& train, const std::vector<L
 }
 
 std::string BaselineScores::report() const {
+  // threshold_*: the paper's rule (class means); best_threshold_*: the fitted optimum.
   std::string r = kv("threshold_value", threshold.threshold, "%.1f");
+  r += kv("threshold_mean_vegetation", threshold.mean_vegetation, "%.1f");
+  r += kv("threshold_mean_street", threshold.mean_street, "%.1f");
   r += kv("threshold_accuracy", threshold_all.accuracy());
   r += kv("threshold_accuracy_near", threshold_near.accuracy());
   r += kv("threshold_accuracy_far", threshold_far.accuracy());
   r += kv("threshold_points_near", threshold_near.total());
+  r += kv("best_threshold_value", best_threshold.threshold, "%.1f");
+  r += kv("best_threshold_accuracy", best_threshold_all.accuracy());
+  r += kv("best_threshold_accuracy_near", best_threshold_near.accuracy());
+  r += kv("best_threshold_accuracy_far", best_threshold_far.accuracy());
+  r += kv("near_vegetation_in_far_street", near_vegetation_in_far_street);
   r += kv("range_difference_points", range_difference.total());
   r += kv("range_difference_accuracy", range_difference.accuracy());
   r += kv("range_difference_cv_accuracy", range_difference_cv);

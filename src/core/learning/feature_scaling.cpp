@@ -1,6 +1,7 @@
 #include "vegetation_nav/core/learning/feature_scaling.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace vegetation_nav {
@@ -16,11 +17,27 @@ void FeatureScaling::fit(const std::vector<std::vector<double>>& X) {
     }
 }
 
+double FeatureScaling::transform(std::size_t j, double x) const {
+  return linear(j) ? x : std::asinh(x / asinh_scale[j]);
+}
+
+double FeatureScaling::scaled(std::size_t j, double x) const {
+  const double lo = transform(j, min[j]), span = transform(j, max[j]) - lo;
+  return span > 0.0 ? (transform(j, x) - lo) / span : 0.0;
+}
+
 void FeatureScaling::apply(const double* x, double* out) const {
-  for (std::size_t j = 0; j < min.size(); ++j) {
-    const double span = max[j] - min[j];
-    out[j] = span > 0.0 ? (x[j] - min[j]) / span : 0.0;
-  }
+  for (std::size_t j = 0; j < min.size(); ++j) out[j] = scaled(j, x[j]);
+}
+
+double FeatureScaling::maxSlope(std::size_t j, double lo, double hi) const {
+  const double span = transform(j, max[j]) - transform(j, min[j]);
+  if (!(span > 0.0)) return 0.0;
+  if (linear(j)) return 1.0 / span;
+  // d asinh(x / s) / dx = 1 / sqrt(s^2 + x^2): steepest where |x| is smallest.
+  const double s = asinh_scale[j];
+  const double x0 = (lo <= 0.0 && hi >= 0.0) ? 0.0 : std::min(std::fabs(lo), std::fabs(hi));
+  return 1.0 / (std::sqrt(s * s + x0 * x0) * span);
 }
 
 }  // namespace vegetation_nav

@@ -120,12 +120,9 @@ std::string joinDoubles(const std::vector<double>& v) {
 
 /// Parses both texts; error messages start with the file name (model_name / meta_name) and,
 /// where one line is at fault, its number.
-std::unique_ptr<SvmClassifier::Impl> parseModelFiles(const std::string& model_text,
-                                                     const std::string& meta_text,
-                                                     const std::string& model_name,
-                                                     const std::string& meta_name,
-                                                     std::map<std::string, std::string>* metadata,
-                                                     std::string* err);
+std::unique_ptr<SvmClassifier::Impl> parseModelFiles(
+    const std::string& model_text, const std::string& meta_text, const std::string& model_name,
+    const std::string& meta_name, std::map<std::string, std::string>* metadata, std::string* err);
 
 }  // namespace
 
@@ -153,7 +150,8 @@ bool SvmClassifier::save(const std::string& prefix,
     }
     std::string stored;
     if (!encodeValue(kv.second, &stored)) {
-      setErr(err, "metadata value of '" + kv.first + "' cannot be stored (holds '#' and both quote characters)");
+      setErr(err, "metadata value of '" + kv.first +
+                      "' cannot be stored (holds '#' and both quote characters)");
       return false;
     }
     meta.set(kv.first, stored);
@@ -175,6 +173,10 @@ bool SvmClassifier::save(const std::string& prefix,
   // Space-separated lists, as version 1 has always written them (older readers keep working).
   meta.set("scale_min", joinDoubles(m.scaling.min));
   meta.set("scale_max", joinDoubles(m.scaling.max));
+  // Only models with a transform carry the key: linear models stay readable by older readers.
+  bool transformed = false;
+  for (std::size_t j = 0; j < m.dims; ++j) transformed = transformed || !m.scaling.linear(j);
+  if (transformed) meta.set("scale_asinh", joinDoubles(m.scaling.asinh_scale));
   meta.set("platt_a", m.platt_a);
   meta.set("platt_b", m.platt_b);
   meta.set("log2_l", m.log2_l);
@@ -210,7 +212,8 @@ std::unique_ptr<SvmClassifier> SvmClassifier::load(const std::string& prefix, st
 std::unique_ptr<SvmClassifier> SvmClassifier::loadFromStrings(
     const std::string& model_text, const std::string& meta_text, std::string* err,
     std::map<std::string, std::string>* metadata) {
-  std::unique_ptr<Impl> impl = parseModelFiles(model_text, meta_text, "model", "meta", metadata, err);
+  std::unique_ptr<Impl> impl =
+      parseModelFiles(model_text, meta_text, "model", "meta", metadata, err);
   if (!impl) return nullptr;
   std::unique_ptr<SvmClassifier> clf(new SvmClassifier);
   clf->impl_ = std::move(impl);
@@ -219,12 +222,9 @@ std::unique_ptr<SvmClassifier> SvmClassifier::loadFromStrings(
 
 namespace {
 
-std::unique_ptr<SvmClassifier::Impl> parseModelFiles(const std::string& model_text,
-                                                     const std::string& meta_text,
-                                                     const std::string& model_name,
-                                                     const std::string& meta_name,
-                                                     std::map<std::string, std::string>* metadata,
-                                                     std::string* err) {
+std::unique_ptr<SvmClassifier::Impl> parseModelFiles(
+    const std::string& model_text, const std::string& meta_text, const std::string& model_name,
+    const std::string& meta_name, std::map<std::string, std::string>* metadata, std::string* err) {
   using Impl = SvmClassifier::Impl;
   auto fail = [&](const std::string& msg) -> std::unique_ptr<Impl> {
     setErr(err, msg);
@@ -233,8 +233,7 @@ std::unique_ptr<SvmClassifier::Impl> parseModelFiles(const std::string& model_te
   // An error about a meta value, at the line of its key.
   auto failMeta = [&](const char* key, const std::string& msg) {
     const std::size_t line = lineOfKey(meta_text, key);
-    return fail(meta_name + (line ? ": line " + std::to_string(line) : std::string()) + ": " +
-                msg);
+    return fail(meta_name + (line ? ": line " + std::to_string(line) : std::string()) + ": " + msg);
   };
   // Our writer ends every line with '\n': a missing final newline means a cut-off file whose
   // last number may still parse.
@@ -250,8 +249,7 @@ std::unique_ptr<SvmClassifier::Impl> parseModelFiles(const std::string& model_te
   std::string v;
   if (!meta.getString("format", &v, &why))
     return fail(meta_name + ": no 'format' key (not a vegetation_nav model?)");
-  if (v != kMetaFormat)
-    return failMeta("format", "format is '" + v + "', expected " + kMetaFormat);
+  if (v != kMetaFormat) return failMeta("format", "format is '" + v + "', expected " + kMetaFormat);
   long ver = 0;
   if (!meta.getInt("version", &ver, &why)) return failMeta("version", why);
   if (ver != kMetaVersion)
@@ -274,14 +272,21 @@ std::unique_ptr<SvmClassifier::Impl> parseModelFiles(const std::string& model_te
     return true;
   };
   if (!vec("scale_min", &m.scaling.min))
-    return failMeta("scale_min", "'scale_min' missing or not " + std::to_string(dims) +
-                                     " finite numbers");
+    return failMeta("scale_min",
+                    "'scale_min' missing or not " + std::to_string(dims) + " finite numbers");
   if (!vec("scale_max", &m.scaling.max))
-    return failMeta("scale_max", "'scale_max' missing or not " + std::to_string(dims) +
-                                     " finite numbers");
+    return failMeta("scale_max",
+                    "'scale_max' missing or not " + std::to_string(dims) + " finite numbers");
   for (std::size_t j = 0; j < m.dims; ++j)
     if (m.scaling.min[j] > m.scaling.max[j])
       return failMeta("scale_max", "scale_min > scale_max for feature " + std::to_string(j + 1));
+  if (meta.has("scale_asinh")) {
+    if (!vec("scale_asinh", &m.scaling.asinh_scale))
+      return failMeta("scale_asinh",
+                      "'scale_asinh' is not " + std::to_string(dims) + " finite numbers");
+    for (double v : m.scaling.asinh_scale)
+      if (!(v >= 0.0)) return failMeta("scale_asinh", "'scale_asinh' entries must be >= 0");
+  }
   auto num = [&](const char* key, double* out) { return meta.getDouble(key, out, nullptr); };
   if (!num("platt_a", &m.platt_a) || !(m.platt_a < 0.0))
     return failMeta("platt_a", "'platt_a' missing or not a negative number");
@@ -385,8 +390,8 @@ std::unique_ptr<SvmClassifier::Impl> parseModelFiles(const std::string& model_te
                 " lines left (truncated?)");
   const double expected_gamma = gammaFromLog2L(m.log2_l);
   if (std::fabs(m.gamma - expected_gamma) > 1e-9 * expected_gamma)
-    return fail(model_name + ": gamma " + fmt(m.gamma) + " does not match log2_l " +
-                fmt(m.log2_l) + " of " + meta_name);
+    return fail(model_name + ": gamma " + fmt(m.gamma) + " does not match log2_l " + fmt(m.log2_l) +
+                " of " + meta_name);
   m.l = static_cast<std::size_t>(total_sv);
   m.sv_dense.assign(m.l * m.dims, 0.0);
   m.coef_raw.resize(m.l);

@@ -105,6 +105,8 @@ bool SvmTrainConfig::validate(std::string* why) const {
     return fail("max_search_samples must be 0 or >= 2 * folds");
   if (!(cache_mb >= 1.0 && cache_mb <= 65536.0)) return fail("cache_mb must be in [1, 65536]");
   if (!(eps > 0.0 && eps < 1.0)) return fail("eps must be in (0, 1)");
+  for (double s : feature_asinh_scale)
+    if (!(s >= 0.0 && std::isfinite(s))) return fail("feature_asinh_scale must be finite and >= 0");
   return true;
 }
 
@@ -156,8 +158,15 @@ std::unique_ptr<SvmClassifier> SvmClassifier::train(const std::vector<std::vecto
 
   std::unique_ptr<SvmClassifier> clf(new SvmClassifier);
   Impl& m = *clf->impl_;
+  if (!config.feature_asinh_scale.empty() && config.feature_asinh_scale.size() != d) {
+    setErr(err, "SVM training: feature_asinh_scale has " +
+                    std::to_string(config.feature_asinh_scale.size()) + " entries, features " +
+                    std::to_string(d));
+    return nullptr;
+  }
   m.dims = d;
   m.scaling.fit(X);
+  m.scaling.asinh_scale = config.feature_asinh_scale;
   auto scaled = [&](const std::vector<std::size_t>& idx, std::vector<std::vector<double>>* xs,
                     std::vector<int>* ys) {
     xs->assign(idx.size(), std::vector<double>(d));

@@ -6,21 +6,39 @@
 
 namespace vegetation_nav {
 
-bool RemissionThreshold::fit(const std::vector<double>& remission, const std::vector<int>& label,
-                             std::string* err) {
+namespace {
+
+// Both fits' input check; *n_pos = the vegetation labels, *sum_pos / *sum_neg the classes'
+// remission sums.
+bool checkThresholdInput(const std::vector<double>& remission, const std::vector<int>& label,
+                         std::size_t* n_pos, double* sum_pos, double* sum_neg, std::string* err) {
   if (remission.empty() || remission.size() != label.size()) {
     if (err) *err = "threshold fit: need equally many (> 0) remissions and labels";
     return false;
   }
-  std::size_t n_pos = 0;
+  *n_pos = 0;
+  *sum_pos = *sum_neg = 0.0;
   for (std::size_t i = 0; i < remission.size(); ++i) {
     if (!std::isfinite(remission[i]) || (label[i] != 0 && label[i] != 1)) {
       if (err) *err = "threshold fit: non-finite remission or label other than 0/1";
       return false;
     }
-    n_pos += static_cast<std::size_t>(label[i]);
+    *n_pos += static_cast<std::size_t>(label[i]);
+    (label[i] ? *sum_pos : *sum_neg) += remission[i];
   }
+  return true;
+}
+
+}  // namespace
+
+bool RemissionThreshold::fit(const std::vector<double>& remission, const std::vector<int>& label,
+                             std::string* err) {
+  std::size_t n_pos = 0;
+  double sum_pos = 0.0, sum_neg = 0.0;
+  if (!checkThresholdInput(remission, label, &n_pos, &sum_pos, &sum_neg, err)) return false;
   const std::size_t n = remission.size(), n_neg = n - n_pos;
+  mean_vegetation = n_pos ? sum_pos / static_cast<double>(n_pos) : 0.0;
+  mean_street = n_neg ? sum_neg / static_cast<double>(n_neg) : 0.0;
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
@@ -49,6 +67,26 @@ bool RemissionThreshold::fit(const std::vector<double>& remission, const std::ve
     }
   }
   training_accuracy = static_cast<double>(best_correct) / static_cast<double>(n);
+  return true;
+}
+
+bool RemissionThreshold::fitClassMeans(const std::vector<double>& remission,
+                                       const std::vector<int>& label, std::string* err) {
+  std::size_t n_pos = 0;
+  double sum_pos = 0.0, sum_neg = 0.0;
+  if (!checkThresholdInput(remission, label, &n_pos, &sum_pos, &sum_neg, err)) return false;
+  const std::size_t n = remission.size(), n_neg = n - n_pos;
+  if (n_pos == 0 || n_neg == 0) {
+    if (err) *err = "threshold fit: the class means need points of both classes";
+    return false;
+  }
+  mean_vegetation = sum_pos / static_cast<double>(n_pos);
+  mean_street = sum_neg / static_cast<double>(n_neg);
+  threshold = 0.5 * (mean_vegetation + mean_street);
+  vegetation_above = mean_vegetation >= mean_street;
+  std::size_t correct = 0;
+  for (std::size_t i = 0; i < n; ++i) correct += predict(remission[i]) == label[i];
+  training_accuracy = static_cast<double>(correct) / static_cast<double>(n);
   return true;
 }
 

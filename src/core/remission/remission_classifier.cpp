@@ -39,9 +39,16 @@ bool parseTriple(const std::string& s, double out[3]) {
 }  // namespace
 
 RemissionCoverage RemissionCoverage::fromSamples(const std::vector<std::vector<double>>& X,
-                                               const double lo[3], const double hi[3],
-                                               const int n[3], int min_count) {
+                                                 const double lo[3], const double hi[3],
+                                                 const int n[3], int min_count) {
   RemissionCoverage s;
+  s.fill(X, lo, hi, n, min_count);
+  return s;
+}
+
+void RemissionCoverage::fill(const std::vector<std::vector<double>>& X, const double lo[3],
+                             const double hi[3], const int n[3], int min_count) {
+  RemissionCoverage& s = *this;
   for (int j = 0; j < 3; ++j) {
     s.bins[j] = n[j];
     s.min[j] = lo[j];
@@ -57,7 +64,6 @@ RemissionCoverage RemissionCoverage::fromSamples(const std::vector<std::vector<d
   s.occupied.resize(total);
   for (std::size_t k = 0; k < total; ++k)
     s.occupied[k] = count[k] >= static_cast<uint32_t>(std::max(1, min_count)) ? 1 : 0;
-  return s;
 }
 
 bool RemissionCoverageConfig::validate(std::string* why) const {
@@ -78,8 +84,8 @@ bool RemissionCoverageConfig::validate(std::string* why) const {
 }
 
 RemissionCoverage RemissionCoverage::forModel(const SvmClassifier& svm,
-                                            const std::vector<std::vector<double>>& X,
-                                            const RemissionCoverageConfig& config) {
+                                              const std::vector<std::vector<double>>& X,
+                                              const RemissionCoverageConfig& config) {
   if (config.min_samples <= 0 || svm.dims() != 3) return RemissionCoverage();
   double lo[3], hi[3];
   for (int j = 0; j < 3; ++j) {
@@ -87,18 +93,33 @@ RemissionCoverage RemissionCoverage::forModel(const SvmClassifier& svm,
     hi[j] = svm.scaling().max[static_cast<std::size_t>(j)];
     if (!(hi[j] > lo[j])) return RemissionCoverage();  // a constant feature: no usable grid
   }
-  return fromSamples(X, lo, hi, config.bins, config.min_samples);
+  RemissionCoverage c;
+  c.binLike(svm.scaling());  // before the samples are binned
+  c.fill(X, lo, hi, config.bins, config.min_samples);
+  return c;
 }
 
 bool RemissionCoverage::insideBox(double r, double i, double m) const {
   return r >= min[0] && r <= max[0] && i >= min[1] && i <= max[1] && m >= min[2] && m <= max[2];
 }
 
+int RemissionCoverage::bin(int j, double v) const {
+  const double s = asinh_scale[j];
+  if (!(s > 0.0)) return binOf(v, min[j], max[j], bins[j]);
+  return binOf(std::asinh(v / s), std::asinh(min[j] / s), std::asinh(max[j] / s), bins[j]);
+}
+
 std::size_t RemissionCoverage::index(double r, double i, double m) const {
-  return (static_cast<std::size_t>(binOf(r, min[0], max[0], bins[0])) * bins[1] +
-          static_cast<std::size_t>(binOf(i, min[1], max[1], bins[1]))) *
+  return (static_cast<std::size_t>(bin(0, r)) * bins[1] + static_cast<std::size_t>(bin(1, i))) *
              bins[2] +
-         static_cast<std::size_t>(binOf(m, min[2], max[2], bins[2]));
+         static_cast<std::size_t>(bin(2, m));
+}
+
+void RemissionCoverage::binLike(const FeatureScaling& scaling) {
+  for (int j = 0; j < 3; ++j)
+    asinh_scale[j] = scaling.linear(static_cast<std::size_t>(j))
+                         ? 0.0
+                         : scaling.asinh_scale[static_cast<std::size_t>(j)];
 }
 
 bool RemissionCoverage::contains(double r, double i, double m) const {
@@ -133,14 +154,15 @@ void RemissionCoverage::toMetadata(std::map<std::string, std::string>* md) const
 }
 
 bool RemissionCoverage::fromMetadata(const std::map<std::string, std::string>& md,
-                                    RemissionCoverage* out, std::string* err) {
+                                     RemissionCoverage* out, std::string* err) {
   *out = RemissionCoverage();
   const char* keys[] = {"coverage_bins", "coverage_min", "coverage_max", "coverage_mask"};
   int present = 0;
   for (const char* k : keys) present += md.count(k) ? 1 : 0;
   if (present == 0) return true;
   if (present != 4) {
-    setErr(err, "coverage mask: needs all of coverage_bins, coverage_min, coverage_max, coverage_mask");
+    setErr(err,
+           "coverage mask: needs all of coverage_bins, coverage_min, coverage_max, coverage_mask");
     return false;
   }
   RemissionCoverage s;
@@ -192,7 +214,8 @@ bool RemissionCoverage::fromMetadata(const std::map<std::string, std::string>& m
       return false;
     }
     for (int bit = 0; bit < 4; ++bit)
-      if (k * 4 + bit < total) s.occupied[k * 4 + bit] = (v >> bit) & 1;
+      if (k * 4 + bit < total)
+        s.occupied[k * 4 + bit] = (v >> bit) & 1;
       else if ((v >> bit) & 1) {
         setErr(err, "coverage_mask has bits set past its last bin");
         return false;
@@ -285,11 +308,13 @@ bool RemissionClassifier::setModel(std::shared_ptr<const SvmClassifier> svm, std
 
 bool RemissionClassifier::install(std::shared_ptr<const SvmClassifier> svm,
                                   const std::map<std::string, std::string>& md,
-                                  const RemissionCoverage& coverage, std::string* err) {
+                                  const RemissionCoverage& mask, std::string* err) {
   if (svm->dims() != 3) {
     setErr(err, "remission model needs 3 features, has " + std::to_string(svm->dims()));
     return false;
   }
+  RemissionCoverage coverage = mask;
+  coverage.binLike(svm->scaling());
   RemissionFeatureBox box;
   const FeatureScaling& s = svm->scaling();
   for (int j = 0; j < 3; ++j) {

@@ -61,15 +61,12 @@ RbfGrid::RbfGrid(const SvmClassifier& svm) {
   gamma_ = svm.gamma();
   a_ = svm.plattA();
   b_ = svm.plattB();
-  for (std::size_t j = 0; j < 3; ++j) {
-    smin_[j] = svm.scaling().min[j];
-    sspan_[j] = svm.scaling().max[j] - svm.scaling().min[j];
-  }
+  scaling_ = svm.scaling();
 }
 
 void RbfGrid::axisFactors(int j, double x, double* out) const {
   const std::size_t ju = static_cast<std::size_t>(j);
-  const double xs = sspan_[ju] > 0 ? (x - smin_[ju]) / sspan_[ju] : 0.0;
+  const double xs = scaling_.scaled(ju, x);
   for (std::size_t i = 0; i < nsv_; ++i) {
     const double d = xs - sv_[i * 3 + ju];
     out[i] = std::exp(-gamma_ * d * d);
@@ -107,7 +104,8 @@ void RbfGrid::eval(const double lo[3], const double step[3], const int n[3], dou
     std::vector<double> w(nsv_);
     for (int ii = 0; ii < n[1]; ++ii) {
       weights(&e[0][ir * nsv_], &e[1][static_cast<std::size_t>(ii) * nsv_], w.data());
-      double* row = out + ir * plane + static_cast<std::size_t>(ii) * static_cast<std::size_t>(n[2]);
+      double* row =
+          out + ir * plane + static_cast<std::size_t>(ii) * static_cast<std::size_t>(n[2]);
       for (int im = 0; im < n[2]; ++im)
         row[im] = logit(w.data(), &e[2][static_cast<std::size_t>(im) * nsv_]);
     }
@@ -120,8 +118,10 @@ bool tableNodes(const SvmClassifier& svm, const RemissionFeatureBox& box,
   if (per_l > 0.0) {
     const double l = std::exp2(svm.log2L());
     for (std::size_t j = 0; j < 3; ++j) {
-      const double span = svm.scaling().max[j] - svm.scaling().min[j];
-      const double scaled = span > 0 ? (box.max[j] - box.min[j]) / span : 0.0;
+      // Nodes are evenly spaced in the feature's own units: where a transformed axis is
+      // steepest (asinh near 0) they must still resolve l.
+      const double scaled =
+          (box.max[j] - box.min[j]) * svm.scaling().maxSlope(j, box.min[j], box.max[j]);
       const double need = std::ceil(per_l * scaled / l) + 1.0;
       if (need > 1e6) return false;
       n[j] = std::max(n[j], static_cast<int>(need));
@@ -147,7 +147,8 @@ void buildTable(const SvmClassifier& svm, const RemissionClassifierConfig& confi
   parallelFor(static_cast<std::size_t>(n[0]), config.lut_threads, [&](std::size_t ir) {
     for (int ii = 0; ii < n[1]; ++ii)
       for (int im = 0; im < n[2]; ++im) {
-        const std::size_t k = ir * s0 + static_cast<std::size_t>(ii) * s1 + static_cast<std::size_t>(im);
+        const std::size_t k =
+            ir * s0 + static_cast<std::size_t>(ii) * s1 + static_cast<std::size_t>(im);
         bool known = coverage.empty();
         for (int c = 0; c < 8 && !known; ++c)
           known = coverage.contains(

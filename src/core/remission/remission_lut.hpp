@@ -43,7 +43,7 @@ class RbfGrid {
   std::size_t nsv_ = 0;
   std::vector<double> sv_, coef_;  // sv: nsv x 3 in scaled units
   double rho_ = 0.0, gamma_ = 0.0, a_ = -1.0, b_ = 0.0;
-  double smin_[3] = {0, 0, 0}, sspan_[3] = {0, 0, 0};
+  FeatureScaling scaling_;  ///< the model's (min-max, and asinh where it has one)
 };
 
 /// How a refined cell is stored, packed in 32 bits so that the lookup reads one word: bits

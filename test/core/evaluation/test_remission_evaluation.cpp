@@ -64,8 +64,9 @@ TEST(RemissionEvaluation, ScoresReportsAndNoEvidence) {
   ASSERT_TRUE(unmasked.setModel(svm, &err)) << err;
   auto test = points(2000, 2);
   std::size_t visited = 0;
-  const RemissionScores s = scoreRemission(deployed, unmasked, test,
-                                           [&](const LabelledPoint&, double, RemissionOutcome, double) { ++visited; });
+  const RemissionScores s =
+      scoreRemission(deployed, unmasked, test,
+                     [&](const LabelledPoint&, double, RemissionOutcome, double) { ++visited; });
   EXPECT_EQ(visited, test.size());
   EXPECT_GT(s.outside_box, 200u);
   EXPECT_EQ(s.lut.total() + s.outside_box + s.uncovered, test.size());
@@ -94,7 +95,55 @@ TEST(RemissionEvaluation, BaselinesSplitNearAndFar) {
   EXPECT_GT(b.threshold_near.total(), 0u);
   EXPECT_GT(b.threshold_far.total(), 0u);
   EXPECT_EQ(b.range_difference.total(), test.size());
+  EXPECT_EQ(b.best_threshold_near.total(), b.threshold_near.total());
+  EXPECT_EQ(b.best_threshold_all.total(), test.size());
+  // The best threshold is fitted for training accuracy; the class-mean rule cannot beat it.
+  EXPECT_GE(b.best_threshold.training_accuracy, b.threshold.training_accuracy);
+  EXPECT_DOUBLE_EQ(b.threshold.threshold,
+                   0.5 * (b.threshold.mean_vegetation + b.threshold.mean_street));
+  EXPECT_GE(b.near_vegetation_in_far_street, 0.0);
+  EXPECT_LE(b.near_vegetation_in_far_street, 1.0);
   const std::string r = b.report();
   EXPECT_NE(r.find("threshold_accuracy_near: "), std::string::npos) << r;
+  EXPECT_NE(r.find("best_threshold_accuracy_near: "), std::string::npos) << r;
+  EXPECT_NE(r.find("near_vegetation_in_far_street: "), std::string::npos) << r;
   EXPECT_NE(r.find("range_difference_accuracy: "), std::string::npos) << r;
+}
+
+// The paper's Fig. 2-3 situation by hand: near vegetation as dark as far street. The class
+// means put the threshold between far street and far vegetation, so the near vegetation is
+// called street; the best threshold cannot help either, as near vegetation and far street
+// share their values.
+TEST(RemissionEvaluation, NearVegetationAsDarkAsFarStreetFailsTheThreshold) {
+  std::vector<LabelledPoint> pts;
+  auto add = [&](float range, float remission, int label) {
+    LabelledPoint p{
+        range, 0.5f, remission, 0.f, true, label, label ? Material::Grass : Material::Asphalt};
+    p.roughness = 0.01f * label;
+    pts.push_back(p);
+  };
+  for (int i = 0; i < 50; ++i) {
+    add(4.0f, 400.0f + 4.0f * i, 0);    // far street 400..596
+    add(4.5f, 3000.0f + 10.0f * i, 1);  // far vegetation
+    add(1.5f, 100.0f + 2.0f * i, 0);    // near street, darker still
+    add(1.5f, 450.0f + 2.0f * i, 1);    // near vegetation 450..548: inside far street's range
+  }
+  SvmTrainConfig c;
+  c.max_search_samples = 200;
+  c.max_train_samples = 200;
+  BaselineScores b;
+  std::string err;
+  ASSERT_TRUE(scoreBaselines(pts, pts, c, &b, &err)) << err;
+  EXPECT_DOUBLE_EQ(b.near_vegetation_in_far_street, 1.0);
+  EXPECT_NEAR(b.threshold_near.accuracy(), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(b.threshold_far.accuracy(), 1.0);
+  EXPECT_LT(b.best_threshold_all.accuracy(), 0.9);
+  // Brighter near vegetation (1500..1598) leaves far street's range and the near range.
+  for (auto& p : pts)
+    if (p.range < 3.0f && p.label == 1) p.remission += 1050.0f;
+  BaselineScores brighter;
+  ASSERT_TRUE(scoreBaselines(pts, pts, c, &brighter, &err)) << err;
+  EXPECT_DOUBLE_EQ(brighter.near_vegetation_in_far_street, 0.0);
+  EXPECT_GT(brighter.best_threshold_all.accuracy(), 0.99);
+  EXPECT_GT(brighter.threshold_near.accuracy(), 0.99);
 }

@@ -65,6 +65,36 @@ TEST(FeatureScaling, MapsTrainingBoxToUnitInterval) {
   EXPECT_DOUBLE_EQ(out[1], 0.0);
 }
 
+TEST(FeatureScaling, AsinhFeatureIsLinearNearZeroAndLogarithmicFarAway) {
+  FeatureScaling s;
+  s.fit({{0.0, 0.0}, {8000.0, 8000.0}});
+  s.asinh_scale = {0.0, 500.0};
+  EXPECT_TRUE(s.linear(0));
+  EXPECT_FALSE(s.linear(1));
+  EXPECT_DOUBLE_EQ(s.scaled(0, 4000.0), 0.5);
+  const double top = std::asinh(16.0);
+  EXPECT_DOUBLE_EQ(s.scaled(1, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(s.scaled(1, 8000.0), 1.0);
+  EXPECT_NEAR(s.scaled(1, 50.0), std::asinh(0.1) / top, 1e-15);
+  // Ratios, not differences, count far from zero: 1000 -> 2000 about as wide as 3000 -> 6000
+  // (the linear feature: a third).
+  const double a = s.scaled(1, 2000.0) - s.scaled(1, 1000.0);
+  const double b = s.scaled(1, 6000.0) - s.scaled(1, 3000.0);
+  EXPECT_NEAR(a / b, 1.0, 0.1);
+  EXPECT_NEAR(
+      (s.scaled(0, 2000.0) - s.scaled(0, 1000.0)) / (s.scaled(0, 6000.0) - s.scaled(0, 3000.0)),
+      1.0 / 3.0, 1e-12);
+  // Near zero a raw unit is worth 16 / asinh(16) = 4.6 times as much as a linear one.
+  EXPECT_NEAR(s.maxSlope(1, 0.0, 8000.0), 1.0 / (500.0 * top), 1e-15);
+  EXPECT_NEAR(s.maxSlope(1, 0.0, 8000.0) / s.maxSlope(0, 0.0, 8000.0), 16.0 / top, 1e-9);
+  EXPECT_LT(s.maxSlope(1, 2000.0, 8000.0), s.maxSlope(1, 0.0, 8000.0));
+  double out[2];
+  const double x[2] = {2000.0, 2000.0};
+  s.apply(x, out);
+  EXPECT_DOUBLE_EQ(out[0], s.scaled(0, 2000.0));
+  EXPECT_DOUBLE_EQ(out[1], s.scaled(1, 2000.0));
+}
+
 TEST(Platt, RecoversKnownSigmoid) {
   const double A = -2.0, B = 0.7;
   std::mt19937_64 rng(7);
@@ -281,6 +311,66 @@ TEST_F(SvmFile, RoundTripIsExact) {
     EXPECT_DOUBLE_EQ(b->rawDecision(x), clf_->rawDecision(x));
     EXPECT_DOUBLE_EQ(b->probability(x), clf_->probability(x));
   }
+}
+
+// A class boundary at a fixed ratio (x1 > 3 x0, both spanning 10..8000): the asinh feature
+// learns it from dark to bright alike and its transform survives the model file.
+TEST(SvmAsinh, RatioBoundaryTrainsAndRoundTrips) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(std::log(10.0), std::log(8000.0));
+  std::vector<std::vector<double>> X;
+  std::vector<int> y;
+  while (X.size() < 600) {
+    const double a = std::exp(u(rng)), b = std::exp(u(rng));
+    if (std::fabs(std::log(b / (3 * a))) < 0.15) continue;
+    X.push_back({a, b});
+    y.push_back(b > 3 * a ? 1 : 0);
+  }
+  SvmTrainConfig c = smallGrid();
+  c.feature_asinh_scale = {20.0, 20.0};
+  std::string err;
+  auto m = SvmClassifier::train(X, y, c, nullptr, &err);
+  ASSERT_TRUE(m) << err;
+  EXPECT_EQ(m->scaling().asinh_scale, c.feature_asinh_scale);
+  int wrong_dark = 0, wrong_bright = 0;
+  for (double a : {30.0, 40.0, 60.0}) {  // dark: the boundary is 60 raw units wide here
+    const double hi[2] = {a, 4.5 * a}, lo[2] = {a, 2.0 * a};
+    wrong_dark += (m->predict(hi) != 1) + (m->predict(lo) != 0);
+  }
+  for (double a : {600.0, 1000.0, 1500.0}) {
+    const double hi[2] = {a, 4.5 * a}, lo[2] = {a, 2.0 * a};
+    wrong_bright += (m->predict(hi) != 1) + (m->predict(lo) != 0);
+  }
+  EXPECT_EQ(wrong_dark, 0);
+  EXPECT_EQ(wrong_bright, 0);
+  const std::string prefix = tmpPrefix("asinh");
+  ASSERT_TRUE(m->save(prefix, {}, &err)) << err;
+  EXPECT_NE(readAll(prefix + ".meta").find("scale_asinh: 20 20"), std::string::npos)
+      << readAll(prefix + ".meta");
+  auto b = SvmClassifier::load(prefix, &err);
+  ASSERT_TRUE(b) << err;
+  EXPECT_EQ(b->scaling().asinh_scale, c.feature_asinh_scale);
+  for (const auto& row : X)
+    EXPECT_DOUBLE_EQ(b->rawDecision(row.data()), m->rawDecision(row.data()));
+  const std::string model = readAll(prefix + ".model"), meta = readAll(prefix + ".meta");
+  std::remove((prefix + ".model").c_str());
+  std::remove((prefix + ".meta").c_str());
+  auto bad = [&](const std::string& from, const std::string& to) {
+    std::string t = meta;
+    t.replace(t.find(from), from.size(), to);
+    return SvmClassifier::loadFromStrings(model, t, &err) == nullptr;
+  };
+  EXPECT_TRUE(bad("scale_asinh: 20 20", "scale_asinh: 20"));
+  EXPECT_TRUE(bad("scale_asinh: 20 20", "scale_asinh: 20 -1"));
+  EXPECT_TRUE(bad("scale_asinh: 20 20", "scale_asinh: 20 nan"));
+  EXPECT_TRUE(bad("scale_asinh: 20 20", "scale_asinh: x 20"));
+  EXPECT_FALSE(bad("scale_asinh: 20 20", "scale_asinh: 20 0"));  // 0 = linear feature
+  // Training rejects a transform list of the wrong length or with negative entries.
+  c.feature_asinh_scale = {20.0};
+  EXPECT_FALSE(SvmClassifier::train(X, y, c, nullptr, &err));
+  EXPECT_NE(err.find("feature_asinh_scale"), std::string::npos) << err;
+  c.feature_asinh_scale = {20.0, -1.0};
+  EXPECT_FALSE(SvmClassifier::train(X, y, c, nullptr, &err));
 }
 
 TEST_F(SvmFile, LoaderRejectsMalformedFiles) {

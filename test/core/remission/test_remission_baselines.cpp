@@ -24,6 +24,38 @@ TEST(RemissionThreshold, FindsSeparatingThresholdAndSide) {
   EXPECT_FALSE(t.fit({NAN}, {1}, &err));
 }
 
+TEST(RemissionThreshold, ClassMeansRuleIsTheMidpointOfTheMeans) {
+  // Street 10..30 (mean 20), vegetation 40, 50 and a bright 210 (mean 100): the paper's rule
+  // puts the threshold at 60 and calls 40 and 50 street; the best threshold separates all.
+  const std::vector<double> rem = {10, 20, 30, 40, 50, 210};
+  const std::vector<int> lab = {0, 0, 0, 1, 1, 1};
+  RemissionThreshold t;
+  ASSERT_TRUE(t.fitClassMeans(rem, lab, nullptr));
+  EXPECT_DOUBLE_EQ(t.mean_street, 20.0);
+  EXPECT_DOUBLE_EQ(t.mean_vegetation, 100.0);
+  EXPECT_DOUBLE_EQ(t.threshold, 60.0);
+  EXPECT_TRUE(t.vegetation_above);
+  EXPECT_EQ(t.predict(50), 0);
+  EXPECT_EQ(t.predict(61), 1);
+  EXPECT_NEAR(t.training_accuracy, 4.0 / 6.0, 1e-12);
+  RemissionThreshold best;
+  ASSERT_TRUE(best.fit(rem, lab, nullptr));
+  EXPECT_DOUBLE_EQ(best.threshold, 35.0);
+  EXPECT_DOUBLE_EQ(best.training_accuracy, 1.0);
+  EXPECT_DOUBLE_EQ(best.mean_vegetation, 100.0);
+  // Darker vegetation flips the side.
+  ASSERT_TRUE(t.fitClassMeans({100, 120, 10, 30}, {0, 0, 1, 1}, nullptr));
+  EXPECT_FALSE(t.vegetation_above);
+  EXPECT_DOUBLE_EQ(t.threshold, 65.0);
+  EXPECT_EQ(t.predict(20), 1);
+  std::string err;
+  EXPECT_FALSE(t.fitClassMeans({10, 20}, {1, 1}, &err));  // no street
+  EXPECT_NE(err.find("both classes"), std::string::npos) << err;
+  EXPECT_FALSE(t.fitClassMeans({10, INFINITY}, {0, 1}, &err));
+  EXPECT_FALSE(t.fitClassMeans({10, 20}, {0, 2}, &err));
+  EXPECT_FALSE(t.fitClassMeans({10}, {0, 1}, &err));
+}
+
 TEST(RangeDifference, FlatLineIsSmoothStepIsRough) {
   Sweep sw;
   sw.scans = 1;

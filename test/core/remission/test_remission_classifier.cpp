@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
@@ -47,18 +47,24 @@ Sweep uniformSweep(uint32_t n, float range, float incidence, float remission) {
   return sw;
 }
 
+/// A small coarse grid around where these synthetic sets' best points lie.
+SvmTrainConfig smallGrid(int log2_c_min, int log2_c_max) {
+  SvmTrainConfig c;
+  c.log2_l_min = -4;
+  c.log2_l_max = 0;
+  c.log2_c_min = log2_c_min;
+  c.log2_c_max = log2_c_max;
+  c.log2_step = 2;
+  return c;
+}
+
 std::shared_ptr<const SvmClassifier> trainModel() {
   static std::shared_ptr<const SvmClassifier> model;
   if (model) return model;
   std::vector<std::vector<double>> X;
   std::vector<int> y;
   makeSet(1500, 1, &X, &y);
-  SvmTrainConfig c;
-  c.log2_l_min = -4;
-  c.log2_l_max = 0;
-  c.log2_c_min = 2;
-  c.log2_c_max = 10;
-  c.log2_step = 2;
+  const SvmTrainConfig c = smallGrid(2, 10);
   std::string err;
   model = SvmClassifier::train(X, y, c, nullptr, &err);
   EXPECT_TRUE(model) << err;
@@ -248,10 +254,10 @@ TEST(RemissionCoverage, BuildsFromSamplesAndRoundTripsThroughMetadata) {
   const RemissionCoverage c = RemissionCoverage::fromSamples(X, lo, hi, bins, 3);
   ASSERT_EQ(c.occupied.size(), 10u * 8u * 16u);
   EXPECT_TRUE(c.contains(1.0, 1.2, 1100.0));
-  EXPECT_FALSE(c.contains(4.0, 0.2, 3000.0));   // one sample only
-  EXPECT_FALSE(c.contains(1.0, 0.2, 1100.0));   // no sample at that incidence
+  EXPECT_FALSE(c.contains(4.0, 0.2, 3000.0));  // one sample only
+  EXPECT_FALSE(c.contains(1.0, 0.2, 1100.0));  // no sample at that incidence
   EXPECT_FALSE(c.contains(NAN, 1.2, 1100.0));
-  EXPECT_FALSE(c.contains(1.0, 1.2, 9000.0));   // outside the box
+  EXPECT_FALSE(c.contains(1.0, 1.2, 9000.0));  // outside the box
   EXPECT_GT(c.occupiedShare(), 0.0);
   EXPECT_LT(c.occupiedShare(), 0.05);
 
@@ -289,16 +295,16 @@ TEST(RemissionCoverage, RejectsMalformedMetadata) {
     EXPECT_FALSE(ok) << key << " = " << value;
     EXPECT_FALSE(err.empty()) << key;
   };
-  bad("coverage_mask", "<erase>");                              // incomplete key set
-  bad("coverage_mask", good.at("coverage_mask") + "0");         // too long
-  bad("coverage_mask", good.at("coverage_mask").substr(1));     // truncated
-  bad("coverage_mask", std::string(16, 'g'));                   // not hex
+  bad("coverage_mask", "<erase>");                           // incomplete key set
+  bad("coverage_mask", good.at("coverage_mask") + "0");      // too long
+  bad("coverage_mask", good.at("coverage_mask").substr(1));  // truncated
+  bad("coverage_mask", std::string(16, 'g'));                // not hex
   bad("coverage_bins", "4,4");
   bad("coverage_bins", "4,4,0");
   bad("coverage_bins", "4,4,4.5");
   bad("coverage_bins", "4000,4000,4000");
   bad("coverage_min", "0,0,nan");
-  bad("coverage_max", "5,0,8000");                              // max <= min on an axis
+  bad("coverage_max", "5,0,8000");  // max <= min on an axis
   // 3 bins: one hex digit whose top bit would be a fourth, nonexistent bin.
   auto odd = good;
   odd["coverage_bins"] = "1,1,3";
@@ -364,8 +370,8 @@ TEST(RemissionClassifier, PointsOutsideTrainingCoverageGetThePrior) {
   RemissionClassifier everywhere(trusting);
   ASSERT_TRUE(everywhere.load(prefix, &err)) << err;
   EXPECT_TRUE(everywhere.coverage().empty());
-  EXPECT_NEAR(everywhere.probability(4.0, 0.7, 2000.0, &o), plain.probabilityExact(4.0, 0.7, 2000.0),
-              0.05);
+  EXPECT_NEAR(everywhere.probability(4.0, 0.7, 2000.0, &o),
+              plain.probabilityExact(4.0, 0.7, 2000.0), 0.05);
   EXPECT_EQ(o, RemissionOutcome::Classified);
   // A model whose coverage keys are corrupt is refused (and the previous model kept).
   {
@@ -383,5 +389,73 @@ TEST(RemissionClassifier, PointsOutsideTrainingCoverageGetThePrior) {
   EXPECT_TRUE(loaded.loaded());
   std::remove((prefix + ".meta").c_str());
   std::remove((prefix + ".model").c_str());
+  rmdir(dir);
+}
+
+// A multiplicative law, as the scanner's: vegetation 4x as bright as street at every range,
+// the response falling 40x towards the scanner (tens of raw units near, thousands far). With
+// the asinh remission feature the table agrees with libsvm near and far, the coverage mask
+// bins evenly in asinh units (dark returns get bins of their own), and both survive the files.
+TEST(RemissionClassifier, AsinhRemissionFeatureNearAndFar) {
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> ur(0.5, 5.0), ui(0.0, 1.4), un(-0.25, 0.25);
+  auto level = [](double r) { return 4000.0 * std::pow(r / 5.0, 1.6); };  // street 23..1000
+  std::vector<std::vector<double>> X;
+  std::vector<int> y;
+  while (X.size() < 3000) {
+    const double r = ur(rng), i = ui(rng);
+    const int veg = X.size() % 2 == 0;
+    X.push_back({r, i, level(r) * (veg ? 1.0 : 0.25) * std::exp(un(rng))});
+    y.push_back(veg);
+  }
+  SvmTrainConfig tc = smallGrid(0, 8);
+  tc.max_search_samples = 600;
+  tc.feature_asinh_scale = remissionFeatureAsinhScale(50.0);
+  std::string err;
+  std::shared_ptr<const SvmClassifier> svm(SvmClassifier::train(X, y, tc, nullptr, &err));
+  ASSERT_TRUE(svm) << err;
+  RemissionCoverageConfig cc;
+  const RemissionCoverage cov = RemissionCoverage::forModel(*svm, X, cc);
+  ASSERT_FALSE(cov.empty());
+  EXPECT_DOUBLE_EQ(cov.asinh_scale[2], 50.0);
+  EXPECT_DOUBLE_EQ(cov.asinh_scale[0], 0.0);
+  // Bin of raw remission 30 and 90 at 0.6 m: apart in asinh bins, one linear bin.
+  EXPECT_NE(cov.index(0.6, 0.7, 30.0), cov.index(0.6, 0.7, 90.0));
+  RemissionCoverage linear = cov;
+  linear.asinh_scale[2] = 0.0;
+  EXPECT_EQ(linear.index(0.6, 0.7, 30.0), linear.index(0.6, 0.7, 90.0));
+  RemissionClassifierConfig c;
+  c.use_coverage = false;
+  RemissionClassifier clf(c);
+  ASSERT_TRUE(clf.setModel(svm, &err)) << err;
+  int wrong = 0, lut_off = 0;
+  for (double r : {0.6, 0.8, 1.2, 2.0, 3.5, 4.8})
+    for (double i : {0.2, 0.7, 1.2}) {
+      const double street = level(r) * 0.25, veg = level(r);
+      for (double m : {street * 0.9, veg * 1.1, street * 1.3, veg * 0.75}) {
+        const bool is_veg = m > 0.5 * (street + veg);
+        const double pe = clf.probabilityExact(r, i, m), pl = clf.probabilityLut(r, i, m);
+        wrong += (pe >= 0.5) != is_veg;
+        lut_off += std::fabs(pe - pl) > 0.03;
+      }
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(lut_off, 0);
+  char dir[] = "/tmp/vegnav_asinh_XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string prefix = std::string(dir) + "/m";
+  ASSERT_TRUE(svm->save(prefix, RemissionClassifier::modelMetadata("s", "m", 5.0, &cov), &err))
+      << err;
+  RemissionClassifierConfig cm;
+  RemissionClassifier loaded(cm);
+  ASSERT_TRUE(loaded.load(prefix, &err)) << err;
+  EXPECT_DOUBLE_EQ(loaded.coverage().asinh_scale[2], 50.0);  // from the model's scaling
+  EXPECT_EQ(loaded.coverage().index(0.6, 0.7, 30.0), cov.index(0.6, 0.7, 30.0));
+  for (double m : {10.0, 40.0, 300.0, 2500.0}) {
+    const double x[3] = {2.0, 0.7, m};
+    EXPECT_DOUBLE_EQ(loaded.svm()->probability(x), svm->probability(x)) << m;
+  }
+  std::remove((prefix + ".model").c_str());
+  std::remove((prefix + ".meta").c_str());
   rmdir(dir);
 }

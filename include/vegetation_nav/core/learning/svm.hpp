@@ -30,6 +30,9 @@ struct SvmTrainConfig {
   /// disagree (Platt's B shifts the threshold slightly off f = 0). true: Platt B is fixed to 0,
   /// so f > 0 and p > 0.5 coincide.
   bool platt_zero_bias = false;
+  /// Per feature: > 0 scales it by asinh(x / s) before min-max (FeatureScaling); empty or 0 =
+  /// linear. Stored with the model.
+  std::vector<double> feature_asinh_scale;
   bool validate(std::string* why) const;
 };
 

@@ -56,6 +56,21 @@ struct RemissionClassifierConfig {
   void visit(ConfigVisitor& v);  ///< names, ranges and docs (remission_config.cpp)
 };
 
+/// [raw units] Opt-in (train_remission / evaluate_remission --remission-asinh-scale): the
+/// remission feature scaled by asinh(remission / s) before the SVM (FeatureScaling). The
+/// scanner's remission noise is relative (speckle) plus an additive floor, and the remission
+/// law is multiplicative in reflectance and the near-range response, so near-range returns,
+/// tens of raw units apart, and far ones, thousands apart, get the same width in feature space.
+/// s = the noise floor over the relative noise (LMS291 model: 20 / 0.04). Models without the
+/// key (the default, and older ones) are linear.
+constexpr double kRemissionAsinhScale = 500.0;
+
+/// SvmTrainConfig::feature_asinh_scale for (range, incidence, remission): only remission is
+/// transformed; s = 0 keeps it linear.
+inline std::vector<double> remissionFeatureAsinhScale(double s = kRemissionAsinhScale) {
+  return {0.0, 0.0, s};
+}
+
 /// The (range, incidence, remission) box of the training data (also the LUT's extent).
 struct RemissionFeatureBox {
   double min[3] = {0, 0, 0};
@@ -79,29 +94,39 @@ struct RemissionCoverageConfig {
 /// fewer than min_samples training samples get no evidence (p = prior), like points outside
 /// the box. Stored in the model's .meta (coverage_* keys, one bit per bin in hex).
 struct RemissionCoverage {
-  int bins[3] = {0, 0, 0};             ///< bins per axis (range, incidence, remission)
-  double min[3] = {0, 0, 0};           ///< box the bins tile [m, rad, raw]
+  int bins[3] = {0, 0, 0};    ///< bins per axis (range, incidence, remission)
+  double min[3] = {0, 0, 0};  ///< box the bins tile [m, rad, raw]
   double max[3] = {0, 0, 0};
-  int min_samples = 0;                 ///< the threshold the mask was built with (info)
-  std::vector<uint8_t> occupied;       ///< bins[0] * bins[1] * bins[2], remission fastest
+  int min_samples = 0;            ///< the threshold the mask was built with (info)
+  std::vector<uint8_t> occupied;  ///< bins[0] * bins[1] * bins[2], remission fastest
+  /// Per axis: > 0 = the bins are even in asinh(x / s), as the model's features (binLike()).
+  double asinh_scale[3] = {0, 0, 0};
   bool empty() const { return occupied.empty(); }
   /// Bins holding >= min_samples of the rows of X (3 features each) over [min, max].
   static RemissionCoverage fromSamples(const std::vector<std::vector<double>>& X,
-                                      const double min[3], const double max[3],
-                                      const int bins[3], int min_samples);
+                                       const double min[3], const double max[3], const int bins[3],
+                                       int min_samples);
   /// The mask for a model trained on X: bins over its scaling box (empty if min_samples = 0).
   static RemissionCoverage forModel(const SvmClassifier& svm,
-                                   const std::vector<std::vector<double>>& X,
-                                   const RemissionCoverageConfig& config);
+                                    const std::vector<std::vector<double>>& X,
+                                    const RemissionCoverageConfig& config);
   /// False outside [min, max] and for NaN.
   bool contains(double r, double i, double m) const;
   double occupiedShare() const;
   bool insideBox(double r, double i, double m) const;
   std::size_t index(double r, double i, double m) const;  ///< bin of a point inside the box
+  /// Bins even in the model's scaled feature units (its asinh axes): forModel() does this, and
+  /// the classifier for a loaded mask (the model, not the .meta, says how its axes scale).
+  void binLike(const FeatureScaling& scaling);
   void toMetadata(std::map<std::string, std::string>* md) const;
   /// No coverage_* keys: *out = empty (no mask), true. Malformed keys: false + *err.
   static bool fromMetadata(const std::map<std::string, std::string>& md, RemissionCoverage* out,
                            std::string* err);
+
+ private:
+  int bin(int axis, double v) const;
+  void fill(const std::vector<std::vector<double>>& X, const double min[3], const double max[3],
+            const int bins[3], int min_samples);
 };
 
 /// Counters over every classify() call (feeds the nodelet's diagnostics).
@@ -111,7 +136,7 @@ struct RemissionStats {
   uint64_t invalid = 0;       ///< NaN xyz or non-finite range/incidence/remission -> prior
   uint64_t beyond_range = 0;  ///< range > max_range -> prior
   uint64_t outside_box = 0;   ///< outside the trained feature box -> prior
-  uint64_t uncovered = 0;   ///< inside the box, but where there was no training data -> prior
+  uint64_t uncovered = 0;     ///< inside the box, but where there was no training data -> prior
   uint64_t classified = 0;    ///< got a model probability
   uint64_t vegetation = 0;    ///< classified with p >= 0.5
   RemissionStats& operator+=(const RemissionStats& o) {
