@@ -6,7 +6,8 @@
 # +-35 mm systematic / 10 mm statistical error). time_increment = 1/rate * inc / mirror_fov.
 # Returns: detected if P/P_ref >= min_power (LMS291: ~30 m at 10 % reflectance).
 # Remission: P = rho_eff * N(R) / R^2 (normalised to a white target at normal incidence at
-# near_range); N(R) = (R/Rn)^k / (1 + (R/Rn)^k) is the near-range receiver response;
+# near_range); N(R) = n0 min(1, (R/Rn)^2) + (1 - n0) q / (1 + q), q = (R/Rn)^k, is the
+# near-range receiver response (n0 = near_floor: below ~1.5 m the received power is flat);
 # remission = remission_max * (1 - exp(-remission_gain * P)) plus relative and floor noise.
 # Per material (905 nm): reflectance (diffuse), variation (+- relative, per patch),
 # incidence_exponent n in cos(alpha)^n (1 = Lambertian, < 1 = volume scattering of a canopy),
@@ -31,6 +32,7 @@ mixed_pixel_min_jump: 0.15
 footprint_max_step: 0.1
 near_range: 3.2
 near_exponent: 4.5
+near_floor: 0
 remission_max: 8000
 remission_gain: 3
 remission_noise: 0.04

@@ -20,6 +20,7 @@ mixed_pixel_min_jump: 0.15
 footprint_max_step: 0.1
 near_range: 1.5
 near_exponent: 3.5
+near_floor: 0
 remission_max: 12000
 remission_gain: 2.5
 remission_noise: 0.05

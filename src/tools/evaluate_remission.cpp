@@ -18,14 +18,14 @@
 #include <vector>
 
 #include "tool_args.hpp"
-#include "vegetation_nav/core/evaluation/remission_evaluation.hpp"
-#include "vegetation_nav/core/remission/baselines.hpp"
-#include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/datasets/remission_dataset.hpp"
 #include "vegetation_nav/core/datasets/selfsup_dataset.hpp"
-#include "vegetation_nav/core/sim/world.hpp"
-#include "vegetation_nav/core/learning/svm.hpp"
+#include "vegetation_nav/core/evaluation/remission_evaluation.hpp"
 #include "vegetation_nav/core/io/training_set.hpp"
+#include "vegetation_nav/core/learning/svm.hpp"
+#include "vegetation_nav/core/remission/baselines.hpp"
+#include "vegetation_nav/core/remission/remission_classifier.hpp"
+#include "vegetation_nav/core/sim/world.hpp"
 
 using namespace vegetation_nav;
 
@@ -63,6 +63,11 @@ void usage() {
                "                      with --labels self it applies to the test set only\n"
                "  --canopy FILE       grass canopy of every simulated world (default: built-in,\n"
                "                      turbid; config/sim_canopy_opaque.yaml: opaque top)\n"
+               "  --sensor FILE       laser model of every simulated world (default: built-in\n"
+               "                      LMS291 = config/sensors/lms291.yaml)\n"
+               "  --remission-asinh-scale S  the SVM sees asinh(remission / S) (0, the default:\n"
+               "                      the raw remission; 500 for a dark near range, see\n"
+               "                      config/sensors/lms291_dark_near.yaml)\n"
                "  --set NAME=VALUE, --config FILE  sweep_assembler/<param> for every drive\n"
                "                      (e.g. sweep_assembler/normals/max_residual=0.015)\n");
 }
@@ -116,14 +121,18 @@ struct Options {
   std::vector<uint64_t> vibration_seeds;
   std::vector<bool> excluded;  ///< per Material: left out of training and test
   bool self_labels = true;
-  std::string canopy_file;          ///< simulated worlds' grass canopy; empty = built-in
-  SweepAssemblerConfig assembler;   ///< --set sweep_assembler/...: every simulated drive
+  std::string canopy_file;  ///< simulated worlds' grass canopy; empty = built-in
+  std::string sensor_file;  ///< simulated worlds' laser model; empty = built-in
+  double asinh_scale =
+      0.0;  ///< [raw] remission feature transform (--remission-asinh-scale); 0 = linear
+  SweepAssemblerConfig assembler;  ///< --set sweep_assembler/...: every simulated drive
 };
 
-/// What every simulated drive shares: the canopy and the assembler settings.
+/// What every simulated drive shares: the canopy, the laser and the assembler settings.
 SimSweepConfig simBase(const Options& o) {
   SimSweepConfig c;
   c.canopy_file = o.canopy_file;
+  c.sensor_file = o.sensor_file;
   c.assembler = o.assembler;
   return c;
 }
@@ -140,6 +149,10 @@ int parseOptions(int argc, char** argv, Options* out) {
       o.seed = vegetation_nav::tools::argUint(next());
     else if (a == "--canopy")
       o.canopy_file = next();
+    else if (a == "--sensor")
+      o.sensor_file = next();
+    else if (a == "--remission-asinh-scale")
+      o.asinh_scale = vegetation_nav::tools::argDouble(next());
     else if (a == "--train-seeds") {
       std::stringstream ss(next());
       std::string tok;
@@ -206,7 +219,8 @@ int parseOptions(int argc, char** argv, Options* out) {
       return 2;
     }
   }
-  if (!o.test_set_in.empty() && !o.model_in.empty()) o.skip_baselines = true;  // nothing to train them on
+  if (!o.test_set_in.empty() && !o.model_in.empty())
+    o.skip_baselines = true;  // nothing to train them on
   if (o.train_seeds.empty()) o.train_seeds = {o.seed + 100, o.seed + 101};
   if (o.vibration_seeds.empty()) o.vibration_seeds = {o.seed + 200, o.seed + 201};
   if (o.labels != "self" && o.labels != "truth") {
@@ -291,9 +305,9 @@ bool readTestSet(const std::string& path, double max_range, std::vector<Labelled
 
 /// Labelled training points from the training worlds: self-supervised (vibration labels,
 /// no truth) or the simulator's truth. Also the sweeps' info and the label statistics.
-bool collectTraining(const Options& o, std::vector<LabelledPoint>* train_out, SimSweepInfo* info_out,
-                     double* label_agreement, double* vibration_cv_out, uint64_t* n_excluded,
-                     std::string* err_out) {
+bool collectTraining(const Options& o, std::vector<LabelledPoint>* train_out,
+                     SimSweepInfo* info_out, double* label_agreement, double* vibration_cv_out,
+                     uint64_t* n_excluded, std::string* err_out) {
   std::vector<LabelledPoint>& train = *train_out;
   SimSweepInfo& info = *info_out;
   std::string& err = *err_out;
@@ -362,8 +376,8 @@ bool collectTraining(const Options& o, std::vector<LabelledPoint>* train_out, Si
     }
   } else {
     for (uint64_t s : o.train_seeds) {
-      if (!collect("training", s, o.duration, o.max_range, o.excluded, simBase(o), &train, &n_excluded_train, &info,
-                   &err)) {
+      if (!collect("training", s, o.duration, o.max_range, o.excluded, simBase(o), &train,
+                   &n_excluded_train, &info, &err)) {
         std::fprintf(stderr, "evaluate_remission: simulating training seed %llu: %s\n",
                      static_cast<unsigned long long>(s), err.c_str());
         return false;
@@ -393,8 +407,8 @@ int main(int argc, char** argv) {
   double train_label_agreement = 1.0, vibration_cv = 0.0;
   // A saved model scored on a user's CSV needs no simulated world at all.
   const bool simulate_training = o.model_in.empty() || o.test_set_in.empty();
-  if (simulate_training &&
-      !collectTraining(o, &train, &info, &train_label_agreement, &vibration_cv, &n_excluded_train, &err)) {
+  if (simulate_training && !collectTraining(o, &train, &info, &train_label_agreement, &vibration_cv,
+                                            &n_excluded_train, &err)) {
     std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
     return 1;
   }
@@ -406,10 +420,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "evaluate_remission: %s\n", err.c_str());
       return 1;
     }
-    std::fprintf(stderr, "test set %s: %zu points within %g m (%llu beyond)\n", o.test_set_in.c_str(),
-                 test.size(), o.max_range, static_cast<unsigned long long>(n_excluded_test));
-  } else if (!collect("test", o.seed, o.duration, o.max_range, o.excluded, simBase(o), &test, &n_excluded_test,
-                      &test_info, &err)) {
+    std::fprintf(stderr, "test set %s: %zu points within %g m (%llu beyond)\n",
+                 o.test_set_in.c_str(), test.size(), o.max_range,
+                 static_cast<unsigned long long>(n_excluded_test));
+  } else if (!collect("test", o.seed, o.duration, o.max_range, o.excluded, simBase(o), &test,
+                      &n_excluded_test, &test_info, &err)) {
     std::fprintf(stderr, "evaluate_remission: simulating test seed: %s\n", err.c_str());
     return 1;
   }
@@ -426,7 +441,8 @@ int main(int argc, char** argv) {
     X.push_back({p.range, p.incidence, p.remission});
     y.push_back(p.label);
   }
-  for (const auto& job : {std::make_pair(&o.csv_out, &train), std::make_pair(&o.test_csv_out, &test)}) {
+  for (const auto& job :
+       {std::make_pair(&o.csv_out, &train), std::make_pair(&o.test_csv_out, &test)}) {
     if (job.first->empty()) continue;
     std::vector<TrainingSample> ts;
     for (const LabelledPoint& p : *job.second) {
@@ -452,6 +468,7 @@ int main(int argc, char** argv) {
   tc.max_train_samples = o.train_samples;
   tc.seed = o.seed * 7919 + 17;
   if (o.coarse) tc.log2_step = 2;
+  tc.feature_asinh_scale = remissionFeatureAsinhScale(o.asinh_scale);
   auto progress = [&](const SvmGridPoint& g, std::size_t done, std::size_t total) {
     if (!o.quiet)
       std::fprintf(stderr, "grid %zu/%zu log2_l %+.0f log2_c %+.0f cv_accuracy %.4f\n", done, total,
@@ -500,14 +517,13 @@ int main(int argc, char** argv) {
   FILE* ef = o.errors_out.empty() ? nullptr : std::fopen(o.errors_out.c_str(), "w");
   if (ef) std::fprintf(ef, "range,incidence,remission,label,material,p_vegetation\n");
   FILE* pf = o.predictions_out.empty() ? nullptr : std::fopen(o.predictions_out.c_str(), "w");
-  if (pf) std::fprintf(pf, "range,incidence,remission,label,material,p_vegetation,outcome,p_unmasked\n");
+  if (pf)
+    std::fprintf(pf, "range,incidence,remission,label,material,p_vegetation,outcome,p_unmasked\n");
   const RemissionScores scores = scoreRemission(
-      clf, unmasked, test,
-      [&](const LabelledPoint& p, double pl, RemissionOutcome o, double pu) {
+      clf, unmasked, test, [&](const LabelledPoint& p, double pl, RemissionOutcome o, double pu) {
         if (pf)
-          std::fprintf(pf, "%.4f,%.4f,%.1f,%d,%s,%.4f,%d,%.4f\n", p.range, p.incidence,
-                       p.remission, p.label, sim::materialName(p.material), pl,
-                       static_cast<int>(o), pu);
+          std::fprintf(pf, "%.4f,%.4f,%.1f,%d,%s,%.4f,%d,%.4f\n", p.range, p.incidence, p.remission,
+                       p.label, sim::materialName(p.material), pl, static_cast<int>(o), pu);
         if (ef && o == RemissionOutcome::Classified && (pl >= 0.5) != (p.label == 1))
           std::fprintf(ef, "%.4f,%.4f,%.1f,%d,%s,%.4f\n", p.range, p.incidence, p.remission,
                        p.label, sim::materialName(p.material), pl);
@@ -523,7 +539,8 @@ int main(int argc, char** argv) {
   }
   const double t_end = now();
 
-  std::printf("labels: %s\n", o.self_labels ? "self_supervised_vibration" : "simulator_ground_truth");
+  std::printf("labels: %s\n",
+              o.self_labels ? "self_supervised_vibration" : "simulator_ground_truth");
   if (o.self_labels) {
     std::printf("vibration_cv_accuracy: %.6f\n", vibration_cv);
     std::printf("train_label_agreement: %.6f\n", train_label_agreement);

@@ -30,7 +30,8 @@ class SweepSink : public sim::SimSink {
     info_->wheelbase = p.wheelbase;
     ScanFrontEndConfig fc;
     fc.assembler = config_.assembler;
-    if (config_.mode_from_platform) fc.assembler.mode = p.tilt_mode == "fixed" ? "fixed" : "nodding";
+    if (config_.mode_from_platform)
+      fc.assembler.mode = p.tilt_mode == "fixed" ? "fixed" : "nodding";
     front_.reset(new ScanFrontEnd(fc));
     if (config_.on_platform) config_.on_platform(p);
   }
@@ -117,6 +118,7 @@ bool simulateSweeps(const SimSweepConfig& config, const SimSweepCallback& on_swe
   sc.platform = config.platform;
   sc.duration = config.duration;
   sc.canopy_file = config.canopy_file;
+  sc.sensor_file = config.sensor_file;
   sim::Simulator simulator(sc);
   if (!simulator.init(err)) return false;
   out->sensor = simulator.sensor().name;

@@ -1,3 +1,5 @@
+#include "vegetation_nav/core/sim/sensor_model.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -5,7 +7,6 @@
 #include <vector>
 
 #include "vegetation_nav/core/io/key_value_file.hpp"
-#include "vegetation_nav/core/sim/sensor_model.hpp"
 #include "vegetation_nav/core/sim/world.hpp"
 
 namespace vegetation_nav {
@@ -45,6 +46,7 @@ std::vector<std::pair<std::string, double*>> numericKeys(LaserSensorConfig* s) {
       {"footprint_max_step", &s->footprint_max_step},
       {"near_range", &s->near_range},
       {"near_exponent", &s->near_exponent},
+      {"near_floor", &s->near_floor},
       {"remission_max", &s->remission_max},
       {"remission_gain", &s->remission_gain},
       {"remission_noise", &s->remission_noise},
@@ -111,6 +113,7 @@ bool LaserSensorConfig::validate(std::string* why) const {
   if (!(footprint_max_step >= 0 && footprint_max_step <= 1))
     return bad("footprint_max_step must be in [0, 1] m");
   if (!(near_range > 0 && near_exponent > 2)) return bad("need near_range > 0, near_exponent > 2");
+  if (!(near_floor >= 0 && near_floor < 1)) return bad("near_floor must be in [0, 1)");
   if (!(remission_max > 0 && remission_gain > 0)) return bad("remission_max, _gain must be > 0");
   if (!(remission_noise >= 0 && remission_floor >= 0)) return bad("remission noise must be >= 0");
   for (int m = 1; m < static_cast<int>(Material::Count); ++m) {
@@ -205,8 +208,11 @@ double effectiveReflectance(const MaterialOptics& o, double incidence, double va
 
 double nearRangeResponse(const LaserSensorConfig& s, double range) {
   if (!(range > 0)) return 0.0;
-  const double q = std::pow(range / s.near_range, s.near_exponent);
-  return q / (1.0 + q);
+  const double x = range / s.near_range;
+  const double q = std::pow(x, s.near_exponent);
+  // The floor grows as R^2 up to Rn, so the received power (N / R^2) stays flat close to the
+  // scanner instead of rising again as 1/R^2 below the response's knee.
+  return s.near_floor * std::min(1.0, x * x) + (1.0 - s.near_floor) * q / (1.0 + q);
 }
 
 double relativePower(const LaserSensorConfig& s, double reflectance_eff, double range) {

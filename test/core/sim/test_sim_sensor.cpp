@@ -85,6 +85,43 @@ TEST(SimSensor, DefaultsValidateAndConfigFilesParse) {
   EXPECT_NEAR(u.angleIncrement(), 0.25 * kDeg, 1e-9);
   EXPECT_NEAR(u.scan_rate_hz, 40.0, 1e-12);
   EXPECT_NE(u.name, d.name);
+  EXPECT_DOUBLE_EQ(u.near_floor, 0.0);  // a file that names it keeps its own response
+}
+
+// The darker near range (issue 12) is the default file with another near-range response only,
+// and its floor keeps the received power flat close to the scanner.
+TEST(SimSensor, DarkNearRangeVariantDiffersInTheResponseOnly) {
+  LaserSensorConfig dark;
+  std::string why;
+  ASSERT_TRUE(dark.load("../config/sensors/lms291_dark_near.yaml", &why)) << why;
+  EXPECT_GT(dark.near_floor, 0.0);
+  LaserSensorConfig same = dark;
+  const LaserSensorConfig d;
+  same.near_range = d.near_range;
+  same.near_exponent = d.near_exponent;
+  same.near_floor = d.near_floor;
+  EXPECT_EQ(same.toString(), d.toString());
+  // below the knee the floor holds the power (N / R^2) within 25 % from 0.5 to 1 m, where
+  // without it the power would fall by 2^(k - 2) towards the scanner; it rises beyond
+  LaserSensorConfig no_floor = dark;
+  no_floor.near_floor = 0.0;
+  const double p05 = relativePower(dark, 0.5, 0.5), p10 = relativePower(dark, 0.5, 1.0);
+  EXPECT_NEAR(p10 / p05, 1.0, 0.25);
+  EXPECT_GT(relativePower(no_floor, 0.5, 1.0) / relativePower(no_floor, 0.5, 0.5), 10.0);
+  EXPECT_GT(relativePower(dark, 0.5, 3.0), 5.0 * p10);
+  EXPECT_NEAR(nearRangeResponse(dark, 100.0),
+              dark.near_floor + (1.0 - dark.near_floor) * nearRangeResponse(no_floor, 100.0),
+              1e-12);
+  // near vegetation reads as dark as street 4-5 m away (the paper's Fig. 2)
+  const double veg_near = expectedRemission(dark, Material::Grass, 1.2, 60 * kDeg);
+  const double street_far = expectedRemission(dark, Material::Asphalt, 4.5, 84 * kDeg);
+  EXPECT_LT(veg_near, 2.0 * street_far);
+  EXPECT_LT(expectedRemission(d, Material::Asphalt, 4.5, 84 * kDeg) * 3.0,
+            expectedRemission(d, Material::Grass, 1.2, 60 * kDeg));  // the default: far apart
+  LaserSensorConfig bad;
+  EXPECT_FALSE(bad.parse("near_floor: 1\n", &why));
+  EXPECT_NE(why.find("near_floor"), std::string::npos) << why;
+  EXPECT_FALSE(bad.parse("near_floor: -0.1\n", &why));
 }
 
 TEST(SimSensor, BadConfigsAreRejectedWithAReason) {

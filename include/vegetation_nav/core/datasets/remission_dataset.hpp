@@ -21,6 +21,7 @@ struct SimSweepConfig {
   uint64_t seed = 1;
   std::string platform;            ///< a PlatformConfig name; empty = the scenario's
   std::string canopy_file;         ///< grass canopy (config/sim_canopy*.yaml); empty = built-in
+  std::string sensor_file;         ///< laser model (config/sensors/*.yaml); empty = built-in LMS291
   double duration = 0.0;           ///< [s] 0 = the whole scenario
   std::size_t max_sweeps = 0;      ///< stop handing out sweeps after this many (0 = all)
   SweepAssemblerConfig assembler;  ///< the scan front end's assembler settings
