@@ -21,6 +21,9 @@ using svm_detail::kMaxDims;
 using svm_detail::setErr;
 
 constexpr int kMetaVersion = 1;
+// A model with transformed features (scale_asinh) is version 2: a reader of version 1 would
+// take it for a linear one and answer wrongly, so it must refuse it instead.
+constexpr int kMetaVersionTransformed = 2;
 constexpr const char* kMetaFormat = "vegetation_nav_svm";
 
 /// The keys save() writes itself; callers' metadata may not use them.
@@ -167,15 +170,14 @@ bool SvmClassifier::save(const std::string& prefix,
       model += " " + std::to_string(j + 1) + ":" + fmt(m.sv_dense[i * m.dims + j]);
     model += "\n";
   }
+  bool transformed = false;
+  for (std::size_t j = 0; j < m.dims; ++j) transformed = transformed || !m.scaling.linear(j);
   meta.set("format", std::string(kMetaFormat));
-  meta.set("version", std::to_string(kMetaVersion));
+  meta.set("version", std::to_string(transformed ? kMetaVersionTransformed : kMetaVersion));
   meta.set("dims", std::to_string(m.dims));
   // Space-separated lists, as version 1 has always written them (older readers keep working).
   meta.set("scale_min", joinDoubles(m.scaling.min));
   meta.set("scale_max", joinDoubles(m.scaling.max));
-  // Only models with a transform carry the key: linear models stay readable by older readers.
-  bool transformed = false;
-  for (std::size_t j = 0; j < m.dims; ++j) transformed = transformed || !m.scaling.linear(j);
   if (transformed) meta.set("scale_asinh", joinDoubles(m.scaling.asinh_scale));
   meta.set("platt_a", m.platt_a);
   meta.set("platt_b", m.platt_b);
@@ -252,9 +254,10 @@ std::unique_ptr<SvmClassifier::Impl> parseModelFiles(
   if (v != kMetaFormat) return failMeta("format", "format is '" + v + "', expected " + kMetaFormat);
   long ver = 0;
   if (!meta.getInt("version", &ver, &why)) return failMeta("version", why);
-  if (ver != kMetaVersion)
+  if (ver != kMetaVersion && ver != kMetaVersionTransformed)
     return failMeta("version", "version " + std::to_string(ver) + " not supported (expected " +
-                                   std::to_string(kMetaVersion) + ")");
+                                   std::to_string(kMetaVersion) + " or " +
+                                   std::to_string(kMetaVersionTransformed) + ")");
   long dims = 0;
   if (!meta.getInt("dims", &dims, &why) || dims < 1 || dims > static_cast<long>(kMaxDims))
     return failMeta("dims", "'dims' missing or not in [1, 4096]");
@@ -280,6 +283,8 @@ std::unique_ptr<SvmClassifier::Impl> parseModelFiles(
   for (std::size_t j = 0; j < m.dims; ++j)
     if (m.scaling.min[j] > m.scaling.max[j])
       return failMeta("scale_max", "scale_min > scale_max for feature " + std::to_string(j + 1));
+  if (meta.has("scale_asinh") != (ver == kMetaVersionTransformed))
+    return failMeta("scale_asinh", "'scale_asinh' belongs to version 2 models, and only to them");
   if (meta.has("scale_asinh")) {
     if (!vec("scale_asinh", &m.scaling.asinh_scale))
       return failMeta("scale_asinh",

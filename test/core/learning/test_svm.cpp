@@ -365,6 +365,11 @@ TEST(SvmAsinh, RatioBoundaryTrainsAndRoundTrips) {
   EXPECT_TRUE(bad("scale_asinh: 20 20", "scale_asinh: 20 nan"));
   EXPECT_TRUE(bad("scale_asinh: 20 20", "scale_asinh: x 20"));
   EXPECT_FALSE(bad("scale_asinh: 20 20", "scale_asinh: 20 0"));  // 0 = linear feature
+  // Version 2 says "transformed features": a version-1 reader refuses it instead of reading a
+  // linear model, and the two never mix.
+  EXPECT_NE(meta.find("version: 2"), std::string::npos) << meta;
+  EXPECT_TRUE(bad("version: 2", "version: 1"));
+  EXPECT_TRUE(bad("scale_asinh: 20 20", "scale_min_copy: 1"));
   // Training rejects a transform list of the wrong length or with negative entries.
   c.feature_asinh_scale = {20.0};
   EXPECT_FALSE(SvmClassifier::train(X, y, c, nullptr, &err));
