@@ -17,13 +17,13 @@ void FeatureScaling::fit(const std::vector<std::vector<double>>& X) {
     }
 }
 
-double FeatureScaling::transform(std::size_t j, double x) const {
-  return linear(j) ? x : std::asinh(x / asinh_scale[j]);
+double FeatureScaling::transformFeature(std::size_t j, double x) const {
+  return linear(j) ? x : transform(x, asinh_scale[j]);
 }
 
 double FeatureScaling::scaled(std::size_t j, double x) const {
-  const double lo = transform(j, min[j]), span = transform(j, max[j]) - lo;
-  return span > 0.0 ? (transform(j, x) - lo) / span : 0.0;
+  const double lo = transformFeature(j, min[j]), span = transformFeature(j, max[j]) - lo;
+  return span > 0.0 ? (transformFeature(j, x) - lo) / span : 0.0;
 }
 
 void FeatureScaling::apply(const double* x, double* out) const {
@@ -31,7 +31,7 @@ void FeatureScaling::apply(const double* x, double* out) const {
 }
 
 double FeatureScaling::maxSlope(std::size_t j, double lo, double hi) const {
-  const double span = transform(j, max[j]) - transform(j, min[j]);
+  const double span = transformFeature(j, max[j]) - transformFeature(j, min[j]);
   if (!(span > 0.0)) return 0.0;
   if (linear(j)) return 1.0 / span;
   // d asinh(x / s) / dx = 1 / sqrt(s^2 + x^2): steepest where |x| is smallest.

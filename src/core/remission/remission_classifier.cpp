@@ -105,8 +105,8 @@ bool RemissionCoverage::insideBox(double r, double i, double m) const {
 
 int RemissionCoverage::bin(int j, double v) const {
   const double s = asinh_scale[j];
-  if (!(s > 0.0)) return binOf(v, min[j], max[j], bins[j]);
-  return binOf(std::asinh(v / s), std::asinh(min[j] / s), std::asinh(max[j] / s), bins[j]);
+  return binOf(FeatureScaling::transform(v, s), FeatureScaling::transform(min[j], s),
+               FeatureScaling::transform(max[j], s), bins[j]);
 }
 
 std::size_t RemissionCoverage::index(double r, double i, double m) const {

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Per-feature scaling (the SVM's input normalisation, stored with the model): min-max to
 /// [0, 1], optionally after a variance-stabilising asinh(x / s) per feature.
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -24,9 +25,11 @@ struct FeatureScaling {
   double maxSlope(std::size_t j, double lo, double hi) const;
   std::size_t dims() const { return min.size(); }
   bool linear(std::size_t j) const { return j >= asinh_scale.size() || !(asinh_scale[j] > 0.0); }
+  /// The per-feature transform: asinh(x / s) for s > 0, else x (shared with the coverage mask).
+  static double transform(double x, double s) { return s > 0.0 ? std::asinh(x / s) : x; }
 
  private:
-  double transform(std::size_t j, double x) const;
+  double transformFeature(std::size_t j, double x) const;
 };
 
 }  // namespace vegetation_nav
