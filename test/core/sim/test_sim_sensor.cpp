@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -220,13 +221,16 @@ TEST(SimSensor, ClassesOverlapWithoutRangeAndSeparateWithIt) {
 
   // 2) with range and incidence: a per-(range, incidence)-bin threshold fitted on one seed
   //    separates another seed. Retro-reflective paint sits ABOVE grass (a band the SVM can
-  //    model but a single upper threshold cannot), so it is left out of this simple check.
+  //    model but a single upper threshold cannot), so it is left out of this simple check, and
+  //    so are curbs, the street/grass border, which evaluate_remission leaves out by default
+  //    as the paper does (their faces, seen at 20-40 deg, are as bright as grass).
   auto key = [](const Sample& x) {
     return static_cast<int>(x.range / 0.25) * 100 + static_cast<int>(x.incidence / (5 * kDeg));
   };
   std::map<int, std::vector<Sample>> bins;
+  auto checked = [](const Sample& x) { return x.m != Material::Paint && x.m != Material::Curb; };
   for (const auto& x : train)
-    if (x.m != Material::Paint) bins[key(x)].push_back(x);
+    if (checked(x)) bins[key(x)].push_back(x);
   std::map<int, double> t;
   for (auto& b : bins) {
     auto& v = b.second;
@@ -243,11 +247,14 @@ TEST(SimSensor, ClassesOverlapWithoutRangeAndSeparateWithIt) {
         bt = x.remission;
       }
     }
+    // The best split above the brightest sample means "all street": brighter test points are
+    // street too, not vegetation (a sparse all-street bin would otherwise call them vegetation).
+    if (bt >= v.back().remission) bt = std::numeric_limits<double>::infinity();
     t[b.first] = bt;
   }
   long ok = 0, n = 0;
   for (const auto& x : test) {
-    if (x.m == Material::Paint) continue;
+    if (!checked(x)) continue;
     auto it = t.find(key(x));
     if (it == t.end()) continue;
     ++n;
