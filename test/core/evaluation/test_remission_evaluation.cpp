@@ -50,6 +50,14 @@ std::shared_ptr<const SvmClassifier> train(const std::vector<LabelledPoint>& pts
   return m;
 }
 
+/// The SVM settings of the baseline tests: small subsamples, the rest default.
+SvmTrainConfig smallSvm(std::size_t samples) {
+  SvmTrainConfig c;
+  c.max_search_samples = samples;
+  c.max_train_samples = samples;
+  return c;
+}
+
 }  // namespace
 
 TEST(RemissionEvaluation, ScoresReportsAndNoEvidence) {
@@ -85,9 +93,7 @@ TEST(RemissionEvaluation, ScoresReportsAndNoEvidence) {
 TEST(RemissionEvaluation, BaselinesSplitNearAndFar) {
   const auto train_pts = points(800, 3);
   const auto test = points(800, 4);
-  SvmTrainConfig c;
-  c.max_search_samples = 400;
-  c.max_train_samples = 400;
+  const SvmTrainConfig c = smallSvm(400);
   BaselineScores b;
   std::string err;
   ASSERT_TRUE(scoreBaselines(train_pts, test, c, &b, &err)) << err;
@@ -128,9 +134,7 @@ TEST(RemissionEvaluation, NearVegetationAsDarkAsFarStreetFailsTheThreshold) {
     add(1.5f, 100.0f + 2.0f * i, 0);    // near street, darker still
     add(1.5f, 450.0f + 2.0f * i, 1);    // near vegetation 450..548: inside far street's range
   }
-  SvmTrainConfig c;
-  c.max_search_samples = 200;
-  c.max_train_samples = 200;
+  const SvmTrainConfig c = smallSvm(200);
   BaselineScores b;
   std::string err;
   ASSERT_TRUE(scoreBaselines(pts, pts, c, &b, &err)) << err;
