@@ -123,8 +123,8 @@ struct Options {
   bool self_labels = true;
   std::string canopy_file;  ///< simulated worlds' grass canopy; empty = built-in
   std::string sensor_file;  ///< simulated worlds' laser model; empty = built-in
-  double asinh_scale =
-      0.0;  ///< [raw] remission feature transform (--remission-asinh-scale); 0 = linear
+  /// [raw] remission feature transform (--remission-asinh-scale); 0 = linear
+  double asinh_scale = 0.0;
   SweepAssemblerConfig assembler;  ///< --set sweep_assembler/...: every simulated drive
 };
 
