@@ -14,6 +14,8 @@ min_reference_points: 10  # corridor points a line needs for its ground fit [3, 
 reference_inlier_m: 0.03  # [m] corridor points this close to the fit are ground [0.0001, 1]
 max_reference_offset_m: 0.06  # [m] larger ground offsets are refused (a wall ahead stays a wall) [0, 1]
 max_reference_slope: 0.05  # larger ground slopes across the line are refused [0, 1]
+veil_angle_deg: 10  # [deg] drop mixed pixels: points whose segments to the adjacent beams' points lie this close to their ray (0 = off) [0, 45]
+veil_min_gap_m: 0.05  # [m] adjacent points closer than this are not tested for a veil [0, 1]
 base_frame: "base_link"  # robot frame: its pose is the robot's plane
 model: ""  # terrain MLP file (train_mlp --output); empty = no classes
 tf_wait_s: 0.5  # [s] of newer sweeps a sweep may wait for tf [0, 60]

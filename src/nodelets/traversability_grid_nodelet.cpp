@@ -198,6 +198,7 @@ class TraversabilityGridNodelet : public nodelet::Nodelet {
     stat.add("points_invalid", s.points_invalid);
     stat.add("points_too_high", s.points_too_high);
     stat.add("points_beyond_range", s.points_beyond_range);
+    stat.add("points_veiled", s.points_veiled);
     stat.add("points_outside_window", s.points_outside);
     stat.add("lines_ground_referenced", s.lines_referenced);
     stat.add("lines_unreferenced", s.lines_unreferenced + s.lines_implausible);

@@ -51,7 +51,7 @@ struct EvalCell {
   float abs_height, rel_height, index_abs, index_rel, p_vegetation;
   float map_x, map_y, min_range;
   uint32_t remission_points, points;
-  TerrainClass truth;
+  TerrainClass truth, truth_majority;
   Material material;
   bool interior, negative;
 };
@@ -340,6 +340,7 @@ int main(int argc, char** argv) {
             e.map_x = static_cast<float>(c.map_x);
             e.map_y = static_cast<float>(c.map_y);
             e.truth = c.truth.cls;
+            e.truth_majority = c.truth.majority;
             e.material = c.truth.material;
             e.interior = c.truth.interior();
             e.negative = c.cell.negative_obstacle;
@@ -406,10 +407,11 @@ int main(int argc, char** argv) {
   }
   const std::vector<TerrainClass>& dec = decisions[best];
   const int hb = s.hidden[best];
-  MlpAnalysis all, interior;
+  MlpAnalysis all, interior, majority;
   Share two_class;  // traversable (navigable or grass) vs non-navigable
   for (std::size_t i = 0; i < cells.size(); ++i) {
     all.add(cells[i].truth, dec[i]);
+    majority.add(cells[i].truth_majority, dec[i]);
     if (cells[i].interior) interior.add(cells[i].truth, dec[i]);
     if (dec[i] != TerrainClass::Unknown)
       two_class.add((dec[i] == TerrainClass::NonNavigable) ==
@@ -423,6 +425,8 @@ int main(int argc, char** argv) {
   std::printf("mlp_cells_right: %.6f\nmlp_cells_wrong: %.6f\nmlp_cells_unknown: %.6f\n",
               all.rightShare(), all.wrongShare(), all.unknownShare());
   std::printf("mlp_cells_right_interior: %.6f\n", interior.rightShare());
+  std::printf("cells_truth_rule: %s\nmlp_cells_right_majority_truth: %.6f\n",
+              s.drive.truth.severest ? "severest" : "majority", majority.rightShare());
   std::printf("mlp_cells_right_traversable_vs_not: %.6f\n", two_class.value());
   for (int t = 0; t < kTerrainClasses; ++t) {
     uint64_t row = 0;
@@ -604,13 +608,16 @@ int main(int argc, char** argv) {
   std::printf("negative_obstacle_ditch_cells: %llu\nnegative_obstacle_recall: %.6f\n"
               "negative_obstacle_false_share: %.6f\n",
               static_cast<unsigned long long>(neg_ditch.n), neg_ditch.value(), neg_false.value());
-  std::printf("grid_bytes: %zu\ngrid_scrolls: %llu\ngrid_points_inserted: %llu\n"
-              "grid_points_beyond_range: %llu\ngrid_points_too_high: %llu\nsweeps: %llu\n",
-              info.grid_bytes, static_cast<unsigned long long>(info.grid.scrolls),
-              static_cast<unsigned long long>(info.grid.points_inserted),
-              static_cast<unsigned long long>(info.grid.points_beyond_range),
-              static_cast<unsigned long long>(info.grid.points_too_high),
-              static_cast<unsigned long long>(info.sweeps.sweeps));
+  std::printf(
+      "grid_bytes: %zu\ngrid_scrolls: %llu\ngrid_points_inserted: %llu\n"
+      "grid_points_beyond_range: %llu\ngrid_points_too_high: %llu\n"
+      "grid_points_veiled: %llu\nsweeps: %llu\n",
+      info.grid_bytes, static_cast<unsigned long long>(info.grid.scrolls),
+      static_cast<unsigned long long>(info.grid.points_inserted),
+      static_cast<unsigned long long>(info.grid.points_beyond_range),
+      static_cast<unsigned long long>(info.grid.points_too_high),
+      static_cast<unsigned long long>(info.grid.points_veiled),
+      static_cast<unsigned long long>(info.sweeps.sweeps));
   std::printf("time_collect_s: %.1f\ntime_train_mlp_s: %.1f\ntime_remission_s: %.1f\n"
               "time_test_world_s: %.1f\n",
               t_collect - t0, t_mlp - t_collect, t_rem - t_mlp, t_test - t_rem);
@@ -639,13 +646,14 @@ int main(int argc, char** argv) {
   if (!cells_csv.empty()) {
     std::ofstream f(cells_csv);
     f << "map_x,map_y,truth,interior,material,abs_height,rel_height,points,min_range,decision,"
-         "remission_points,p_vegetation\n";
+         "remission_points,p_vegetation,truth_majority\n";
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const EvalCell& c = cells[i];
       f << c.map_x << "," << c.map_y << "," << terrainClassName(c.truth) << "," << c.interior << ","
         << sim::materialName(c.material) << "," << c.abs_height << "," << c.rel_height << ","
         << c.points << "," << c.min_range << "," << terrainClassName(dec[i]) << ","
-        << c.remission_points << "," << c.p_vegetation << "\n";
+        << c.remission_points << "," << c.p_vegetation << "," << terrainClassName(c.truth_majority)
+        << "\n";
     }
     std::printf("cells_csv: %s\n", cells_csv.c_str());
   }

@@ -44,6 +44,10 @@ struct MlpToolSettings {
   std::vector<int> hidden = {4, 8, 16, 32};
   TerrainMlpConfig mlp;
   double duration = 0.0;  ///< [s] per world, 0 = whole path
+  /// Patterns also from unanimous cells beside another class (patternOf's include_borders):
+  /// the two sides of a step. Off: it helped on some worlds and cost on others
+  /// (docs/traversability.md).
+  bool border_patterns = false;
   bool quiet = false;
   ConfigValues grid_values;  ///< --set NAME=VALUE / --config FILE for the grid's fields
 };
@@ -64,6 +68,14 @@ inline bool parseSharedOption(const std::string& a, int argc, char** argv, int* 
     s->mlp.momentum = argDouble(next());
   else if (a == "--mlp-seed")
     s->mlp.seed = argUint(next());
+  else if (a == "--majority-truth")
+    s->drive.truth.severest = false;
+  else if (a == "--truth-samples")
+    s->drive.truth.samples_per_axis = argInt(next());
+  else if (a == "--border-patterns")
+    s->border_patterns = true;
+  else if (a == "--input-asinh-scale")
+    s->mlp.input_asinh_scale_m = argDouble(next());
   else if (a == "--train-patterns")
     s->train_patterns = argUint(next());
   else if (a == "--validation-patterns")
@@ -95,6 +107,12 @@ inline const char* sharedUsage() {
          "  --learning-rate X      backpropagation step (default 0.2)\n"
          "  --momentum X           (default 0.5)\n"
          "  --mlp-seed N           initial weights and pattern order (default: --seed)\n"
+         "  --majority-truth       a cell's truth is its samples' majority (default: the most\n"
+         "                         severe class in it, as the grid's largest height)\n"
+         "  --truth-samples N      truth samples per cell edge (default 5)\n"
+         "  --border-patterns      patterns also from unanimous cells beside another class\n"
+         "                         (default: interior cells only)\n"
+         "  --input-asinh-scale M  inputs enter as asinh(h / M) (default 0.005 m; 0 = linear)\n"
          "  --train-patterns N     (default 628, as the paper)\n"
          "  --validation-patterns N (default 363, as the paper)\n"
          "  --phi M                traversability threshold (default 0.10 m)\n"
@@ -165,7 +183,7 @@ inline bool collectWorld(const MlpToolSettings& s, uint64_t seed, bool want_poin
   return simulateTerrainCells(
       c,
       [&](const TerrainCellSample& cell) {
-        if (patternOf(cell, &p)) out->pool.push_back(p);
+        if (patternOf(cell, &p, s.border_patterns)) out->pool.push_back(p);
       },
       &out->info, err);
 }

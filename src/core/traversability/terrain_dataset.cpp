@@ -102,10 +102,13 @@ TerrainCellTruth cellTruth(const sim::World& world, double cx, double cy, double
       if (static_cast<int>(m) < static_cast<int>(Material::Count)) ++mat_votes[static_cast<int>(m)];
     }
   TerrainCellTruth t;
-  int best = -1;
-  for (int k = 0; k < kTerrainClasses; ++k)
+  int best = -1, severest = -1;
+  for (int k = 0; k < kTerrainClasses; ++k) {  // classes in order of severity
     if (votes[k] > 0 && (best < 0 || votes[k] >= votes[best])) best = k;  // ties: more severe
-  t.cls = static_cast<TerrainClass>(best);
+    if (votes[k] > 0) severest = k;
+  }
+  t.majority = static_cast<TerrainClass>(best);
+  t.cls = static_cast<TerrainClass>(config.severest ? severest : best);
   t.unanimous = votes[best] == n * n;
   t.border = false;
   for (int j = -1; j <= 1 && !t.border; ++j)
@@ -277,8 +280,10 @@ bool simulateTerrainCells(const TerrainDriveConfig& config, const TerrainCellCal
   return true;
 }
 
-bool patternOf(const TerrainCellSample& c, TerrainPattern* out) {
-  if (!c.truth.interior() || static_cast<int>(c.truth.cls) >= kTerrainClasses) return false;
+bool patternOf(const TerrainCellSample& c, TerrainPattern* out, bool include_borders) {
+  if (!(include_borders ? c.truth.unanimous : c.truth.interior()) ||
+      static_cast<int>(c.truth.cls) >= kTerrainClasses)
+    return false;
   if (!std::isfinite(c.cell.rel_height) || !std::isfinite(c.cell.abs_height)) return false;
   out->abs_height = c.cell.abs_height;
   out->rel_height = c.cell.rel_height;

@@ -14,7 +14,10 @@ namespace vegetation_nav {
 namespace {
 
 constexpr const char* kFormat = "vegetation_nav_terrain_mlp";
-constexpr long kVersion = 1;
+// Version 2 adds input_asinh_scale_m; a linear model is still written as version 1, so older
+// readers keep reading what they can read and refuse what they would misread.
+constexpr long kVersionLinear = 1;
+constexpr long kVersionAsinh = 2;
 constexpr long kMaxHidden = 1024;
 
 void setErr(std::string* err, const std::string& m) {
@@ -100,6 +103,10 @@ bool TerrainMlpConfig::validate(std::string* why) const {
     setErr(why, "input_clip_m must be > 0");
     return false;
   }
+  if (!(input_asinh_scale_m >= 0.0 && input_asinh_scale_m <= input_clip_m)) {
+    setErr(why, "input_asinh_scale_m must be in [0, input_clip_m] (0 = linear)");
+    return false;
+  }
   return rule.validate(why);
 }
 
@@ -116,9 +123,14 @@ void MlpAnalysis::add(TerrainClass truth, TerrainClass decision) {
     ++wrong;
 }
 
+double TerrainMlp::transformInput(double h, double clip, double asinh_scale) {
+  h = std::min(h, clip);
+  return asinh_scale > 0.0 ? std::asinh(h / asinh_scale) : h;
+}
+
 void TerrainMlp::scaleInputs(double abs_height, double rel_height, Eigen::Vector2d* x) const {
-  (*x)(0) = (std::min(abs_height, clip_(0)) - offset_(0)) / scale_(0);
-  (*x)(1) = (std::min(rel_height, clip_(1)) - offset_(1)) / scale_(1);
+  (*x)(0) = (transformInput(abs_height, clip_(0), asinh_scale_) - offset_(0)) / scale_(0);
+  (*x)(1) = (transformInput(rel_height, clip_(1), asinh_scale_) - offset_(1)) / scale_(1);
 }
 
 void TerrainMlp::outputs(double abs_height, double rel_height, double out[kOutputs]) const {
@@ -200,11 +212,12 @@ bool TerrainMlp::train(const std::vector<TerrainPattern>& training,
   m.hidden_ = config.hidden;
   m.rule_ = config.rule;
   m.clip_ = Eigen::Vector2d::Constant(config.input_clip_m);
-  // Standardize the clipped inputs on the training set.
+  m.asinh_scale_ = config.input_asinh_scale_m;
+  // Standardize the clipped (and transformed) inputs on the training set.
   Eigen::Vector2d sum = Eigen::Vector2d::Zero(), sq = Eigen::Vector2d::Zero();
   for (const TerrainPattern& p : training) {
-    const Eigen::Vector2d v(std::min<double>(p.abs_height, m.clip_(0)),
-                            std::min<double>(p.rel_height, m.clip_(1)));
+    const Eigen::Vector2d v(transformInput(p.abs_height, m.clip_(0), m.asinh_scale_),
+                            transformInput(p.rel_height, m.clip_(1), m.asinh_scale_));
     sum += v;
     sq += v.cwiseProduct(v);
   }
@@ -294,9 +307,12 @@ bool TerrainMlp::save(const std::string& path, const std::map<std::string, std::
     return false;
   }
   static const std::set<std::string> reserved = {
-      "format",   "version",  "inputs",       "outputs",     "hidden",       "input_names",
-      "classes",  "input_clip_m", "input_offset", "input_scale", "w_hidden",  "b_hidden",
-      "w_output", "b_output", "rule_high",    "rule_low",    "key_count"};
+      "format",      "version",      "inputs",
+      "outputs",     "hidden",       "input_names",
+      "classes",     "input_clip_m", "input_offset",
+      "input_scale", "w_hidden",     "b_hidden",
+      "w_output",    "b_output",     "rule_high",
+      "rule_low",    "key_count",    "input_asinh_scale_m"};
   KeyValueFile f;
   for (const auto& kv : metadata) {
     if (reserved.count(kv.first)) {
@@ -313,7 +329,7 @@ bool TerrainMlp::save(const std::string& path, const std::map<std::string, std::
     f.set(kv.first, kv.second);
   }
   f.set("format", kFormat);
-  f.set("version", std::to_string(kVersion));
+  f.set("version", std::to_string(asinh_scale_ > 0.0 ? kVersionAsinh : kVersionLinear));
   f.set("inputs", std::to_string(kInputs));
   f.set("outputs", std::to_string(kOutputs));
   f.set("hidden", std::to_string(hidden_));
@@ -322,6 +338,7 @@ bool TerrainMlp::save(const std::string& path, const std::map<std::string, std::
   f.set("input_clip_m", list(clip_.data(), 2));
   f.set("input_offset", list(offset_.data(), 2));
   f.set("input_scale", list(scale_.data(), 2));
+  if (asinh_scale_ > 0.0) f.set("input_asinh_scale_m", fmt(asinh_scale_));
   // Row-major: unit j's weights together.
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> w1 = w1_, w2 = w2_;
   f.set("w_hidden", list(w1.data(), static_cast<std::size_t>(w1.size())));
@@ -367,9 +384,17 @@ bool TerrainMlp::loadFromString(const std::string& text, std::string* err) {
   if (s != kFormat) return fail("format is '" + s + "', expected " + kFormat);
   long v = 0;
   if (!f.getInt("version", &v, &why)) return fail(why);
-  if (v != kVersion)
+  if (v != kVersionLinear && v != kVersionAsinh)
     return fail("version " + std::to_string(v) + " not supported (expected " +
-                std::to_string(kVersion) + ")");
+                std::to_string(kVersionLinear) + " or " + std::to_string(kVersionAsinh) + ")");
+  double asinh_scale = 0.0;
+  if (v == kVersionAsinh) {
+    if (!f.getDouble("input_asinh_scale_m", &asinh_scale, &why)) return fail(why);
+    if (!(asinh_scale > 0.0 && std::isfinite(asinh_scale)))
+      return fail("input_asinh_scale_m must be positive and finite in a version-2 model");
+  } else if (f.has("input_asinh_scale_m")) {
+    return fail("input_asinh_scale_m in a version-1 (linear) model");
+  }
   long kc = 0;
   if (!f.getInt("key_count", &kc, &why)) return fail(why);
   if (kc != static_cast<long>(f.values().size()))
@@ -415,6 +440,7 @@ bool TerrainMlp::loadFromString(const std::string& text, std::string* err) {
   m.hidden_ = hidden;
   m.rule_ = rule;
   m.clip_ = Eigen::Vector2d(clip[0], clip[1]);
+  m.asinh_scale_ = asinh_scale;
   m.offset_ = Eigen::Vector2d(off[0], off[1]);
   m.scale_ = Eigen::Vector2d(scale[0], scale[1]);
   m.w1_ = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(

@@ -38,6 +38,10 @@ bool TraversabilityGridConfig::validate(std::string* why) const {
     return bad("max_reference_offset_m must be in [0, 1]");
   if (!(max_reference_slope >= 0.0 && max_reference_slope <= 1.0))
     return bad("max_reference_slope must be in [0, 1]");
+  if (!(veil_angle_deg >= 0.0 && veil_angle_deg <= 45.0))
+    return bad("veil_angle_deg must be in [0, 45] (0 = off)");
+  if (!(veil_min_gap_m >= 0.0 && veil_min_gap_m <= 1.0))
+    return bad("veil_min_gap_m must be in [0, 1]");
   return true;
 }
 
@@ -64,6 +68,11 @@ void TraversabilityGridConfig::visit(ConfigVisitor& v) {
           "[m] larger ground offsets are refused (a wall ahead stays a wall)");
   v.field("max_reference_slope", &max_reference_slope, 0.0, 1.0,
           "larger ground slopes across the line are refused");
+  v.field("veil_angle_deg", &veil_angle_deg, 0.0, 45.0,
+          "[deg] drop mixed pixels: points whose segments to the adjacent beams' points lie "
+          "this close to their ray (0 = off)");
+  v.field("veil_min_gap_m", &veil_min_gap_m, 0.0, 1.0,
+          "[m] adjacent points closer than this are not tested for a veil");
 }
 
 float traversabilityIndex(float value, double phi) {
@@ -262,7 +271,7 @@ bool TraversabilityGrid::fitLineGround(const std::vector<SweepPoint>& points, st
                                                 : std::numeric_limits<double>::infinity();
   for (std::size_t k = first; k < first + n; ++k) {
     const SweepPoint& p = points[k];
-    if (!p.valid() || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    if (!p.valid() || !std::isfinite(p.y) || !std::isfinite(p.z) || veiled_[k - first]) continue;
     const Eigen::Vector3d d(p.x - plane_origin_.x(), p.y - plane_origin_.y(),
                             p.z - plane_origin_.z());
     const double lat = lateral_.dot(d), fwd = forward_.dot(d);
@@ -302,11 +311,45 @@ bool TraversabilityGrid::fitLineGround(const std::vector<SweepPoint>& points, st
   return true;
 }
 
+void TraversabilityGrid::markVeiled(const Sweep& sweep, uint32_t r) {
+  veiled_.assign(sweep.beams, 0);
+  if (!(config_.veil_angle_deg > 0.0)) return;
+  const double cos_max = std::cos(config_.veil_angle_deg * M_PI / 180.0);
+  const double min_gap = config_.veil_min_gap_m;
+  const SweepPoint* line = &sweep.points[static_cast<std::size_t>(r) * sweep.beams];
+  for (uint32_t k = 0; k < sweep.beams; ++k) {
+    const SweepPoint& p = line[k];
+    if (!p.valid() || !(p.range > 0.f)) continue;
+    // Two beams of a line share the laser's origin, so the ranges and the points' distance fix
+    // the triangle: the angle at p between its ray (continued) and the segment to q has
+    // cos = (rq^2 - rp^2 - g^2) / (2 rp g). No viewpoint needed (clouds from messages have none).
+    // A veil lies along the segments to both its neighbours (the near and the far surface); a
+    // true surface point beside a veil still has its own surface on the other side.
+    int along = 0, across = 0;
+    for (int side = -1; side <= 1; side += 2) {
+      const int64_t j = static_cast<int64_t>(k) + side;
+      if (j < 0 || j >= static_cast<int64_t>(sweep.beams)) continue;
+      const SweepPoint& q = line[j];
+      if (!q.valid() || !(q.range > 0.f)) continue;
+      const double g = std::sqrt(double(q.x - p.x) * (q.x - p.x) + double(q.y - p.y) * (q.y - p.y) +
+                                 double(q.z - p.z) * (q.z - p.z));
+      if (!(g > min_gap)) continue;
+      const double rp = p.range, rq = q.range;
+      const double c = (rq * rq - rp * rp - g * g) / (2.0 * rp * g);
+      if (std::fabs(c) > cos_max)
+        ++along;
+      else
+        ++across;
+    }
+    veiled_[k] = along > 0 && across == 0;
+  }
+}
+
 bool TraversabilityGrid::update(const Sweep& sweep, const Eigen::Isometry3d& fixed_T_base) {
   if (!begin(fixed_T_base)) return false;
   const bool organized = sweep.scans > 0 && sweep.beams > 0 &&
                          static_cast<std::size_t>(sweep.scans) * sweep.beams == sweep.points.size();
-  if (!config_.line_ground_reference || !organized) {
+  if (!organized) {
     for (const SweepPoint& p : sweep.points) {
       if (!p.valid()) continue;  // no return: not a point of the cloud
       insert(p.x, p.y, p.z);
@@ -315,8 +358,11 @@ bool TraversabilityGrid::update(const Sweep& sweep, const Eigen::Isometry3d& fix
   }
   for (uint32_t r = 0; r < sweep.scans; ++r) {
     const std::size_t first = static_cast<std::size_t>(r) * sweep.beams;
+    markVeiled(sweep, r);
     double a = 0.0, b = 0.0;
-    if (!fitLineGround(sweep.points, first, sweep.beams, &a, &b)) {
+    if (!config_.line_ground_reference) {
+      // the odometry plane alone
+    } else if (!fitLineGround(sweep.points, first, sweep.beams, &a, &b)) {
       ++stats_.lines_unreferenced;
     } else if (std::fabs(a) > config_.max_reference_offset_m ||
                std::fabs(b) > config_.max_reference_slope) {
@@ -328,6 +374,11 @@ bool TraversabilityGrid::update(const Sweep& sweep, const Eigen::Isometry3d& fix
     for (std::size_t k = first; k < first + sweep.beams; ++k) {
       const SweepPoint& p = sweep.points[k];
       if (!p.valid()) continue;
+      if (veiled_[k - first]) {
+        ++stats_.points_received;
+        ++stats_.points_veiled;
+        continue;
+      }
       double offset = 0.0;
       if (a != 0.0 || b != 0.0) {
         const Eigen::Vector3d d(p.x - plane_origin_.x(), p.y - plane_origin_.y(),

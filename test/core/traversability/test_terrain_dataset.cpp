@@ -71,9 +71,17 @@ TEST(TerrainTruth, ClassesFromMaterialsHeightsAndPrimitives) {
   t = cellTruth(w, 1.0, 0.525, 0.0, 0.05, 0.0, two);
   EXPECT_FALSE(t.unanimous);
   EXPECT_EQ(t.cls, TerrainClass::NonNavigable);
-  t = cellTruth(w, 0.99, 0.525, 0.0, 0.05, 0.0, cfg);  // mostly street: the majority wins
+  // Mostly street with a strip of curb: the curb blocks the cell (severest, the default); the
+  // majority is street.
+  t = cellTruth(w, 0.99, 0.525, 0.0, 0.05, 0.0, cfg);
   EXPECT_FALSE(t.unanimous);
+  EXPECT_EQ(t.cls, TerrainClass::NonNavigable);
+  EXPECT_EQ(t.majority, TerrainClass::Navigable);
+  TerrainTruthConfig by_majority = cfg;
+  by_majority.severest = false;
+  t = cellTruth(w, 0.99, 0.525, 0.0, 0.05, 0.0, by_majority);
   EXPECT_EQ(t.cls, TerrainClass::Navigable);
+  EXPECT_EQ(t.majority, TerrainClass::Navigable);
   TerrainTruthConfig bad;
   bad.samples_per_axis = 0;
   EXPECT_FALSE(bad.validate(nullptr));
@@ -114,9 +122,14 @@ TEST(TerrainPatterns, BalancedDeterministicDraw) {
   EXPECT_EQ(p.label, TerrainClass::PartiallyNavigable);
   s.truth.border = true;
   EXPECT_FALSE(patternOf(s, &p));
+  EXPECT_TRUE(patternOf(s, &p, true));  // unanimous beside another class: with borders
+  s.truth.unanimous = false;
+  EXPECT_FALSE(patternOf(s, &p, true));  // a mixed cell never
+  s.truth.unanimous = true;
   s.truth.border = false;
   s.cell.rel_height = NAN;
   EXPECT_FALSE(patternOf(s, &p));
+  EXPECT_FALSE(patternOf(s, &p, true));
 }
 
 // The first 40 s of the hata world (the street with curbs and boxes): every finalized cell gets

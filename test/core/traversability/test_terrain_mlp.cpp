@@ -187,6 +187,44 @@ TEST(TerrainMlp, SaveLoadRoundTrip) {
   std::remove(path.c_str());
 }
 
+// The input transform: asinh(h / s) spreads millimetres and decimetres alike; a linear model
+// (s = 0) is still written as version 1, and both round-trip to identical outputs.
+TEST(TerrainMlp, InputTransformIsStoredWithTheModel) {
+  const auto train = toySet(60, 1), validation = toySet(40, 2);
+  for (double s : {0.0, 0.005}) {
+    TerrainMlpConfig c = toyConfig(4);
+    c.input_asinh_scale_m = s;
+    TerrainMlp net;
+    std::string err;
+    ASSERT_TRUE(TerrainMlp::train(train, validation, c, &net, nullptr, nullptr, &err)) << err;
+    EXPECT_EQ(net.inputAsinhScale(), s);
+    EXPECT_GT(net.analyze(validation).rightShare(), 0.9) << s;
+    const std::string path = tempPath("transform.mlp");
+    ASSERT_TRUE(net.save(path, {}, &err)) << err;
+    std::string text;
+    ASSERT_TRUE(readFile(path, &text, &err)) << err;
+    EXPECT_NE(text.find(s > 0 ? "version: 2" : "version: 1"), std::string::npos) << s;
+    EXPECT_EQ(text.find("input_asinh_scale_m") != std::string::npos, s > 0);
+    TerrainMlp back;
+    ASSERT_TRUE(back.load(path, &err)) << err;
+    std::remove(path.c_str());
+    EXPECT_EQ(back.inputAsinhScale(), s);
+    double a[3], b[3];
+    for (double x : {0.0, 0.003, 0.02, 0.12, 0.8}) {
+      net.outputs(x, 0.004, a);
+      back.outputs(x, 0.004, b);
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(a[k], b[k]);
+    }
+  }
+  TerrainMlpConfig bad = toyConfig(4);
+  std::string why;
+  bad.input_asinh_scale_m = -0.001;
+  EXPECT_FALSE(bad.validate(&why));
+  bad.input_asinh_scale_m = 1.0;  // above input_clip_m
+  EXPECT_FALSE(bad.validate(&why));
+  EXPECT_NE(why.find("input_asinh_scale_m"), std::string::npos);
+}
+
 TEST(TerrainMlp, RejectsMalformedFiles) {
   const TerrainMlp& net = trainedNet();
   const std::string path = tempPath("good.mlp");
@@ -210,7 +248,12 @@ TEST(TerrainMlp, RejectsMalformedFiles) {
       {"truncated mid-value", good.substr(0, good.size() * 2 / 3), "truncated"},
       {"truncated at a line end", good.substr(0, good.rfind('\n', good.size() / 2) + 1), ""},
       {"wrong format", replaceLine("format", "format: vegetation_nav_svm"), "format"},
-      {"future version", replaceLine("version", "version: 2"), "version 2"},
+      {"future version", replaceLine("version", "version: 3"), "version 3"},
+      // An asinh model read as linear would answer wrongly: version and key go together.
+      {"asinh model as version 1", replaceLine("version", "version: 1"), "version-1"},
+      {"asinh scale lost", replaceLine("input_asinh_scale_m", "# dropped"), "input_asinh_scale_m"},
+      {"asinh scale negative", replaceLine("input_asinh_scale_m", "input_asinh_scale_m: -0.005"),
+       "input_asinh_scale_m"},
       {"lost line", dropLine("note"), "key_count"},
       {"hidden count mismatch", replaceLine("hidden", "hidden: 5"), "expected 10"},
       {"hidden zero", replaceLine("hidden", "hidden: 0"), "hidden must be"},

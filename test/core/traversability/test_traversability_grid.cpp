@@ -344,3 +344,69 @@ TEST(TraversabilityGrid, LineGroundReferenceRemovesUnmodelledPitchAndRoll) {
   EXPECT_NEAR(at(wall, 2.025, 0.0).abs_height, 0.5, 1e-4);
   EXPECT_FLOAT_EQ(at(wall, 2.025, 0.0).index_abs, 0.f);
 }
+
+// A mixed pixel at a curb's rim: one beam's range lies between the path and the curb, so its
+// point hangs in the air on the ray, 0.9 m in front of the curb. The veil filter drops it (and
+// nothing else: the path's points far to the side, at grazing angles, stay).
+TEST(TraversabilityGrid, VeilFilterDropsMixedPixelsOnly) {
+  Sweep sw;
+  sw.scans = 1;
+  sw.beams = 81;
+  SweepRow row;
+  row.origin[2] = 0.5f;  // the laser 0.5 m above the path, at x = y = 0
+  sw.rows.push_back(row);
+  const int mixed = 50;
+  for (uint32_t b = 0; b < sw.beams; ++b) {
+    SweepPoint p;
+    p.x = 3.025f;
+    p.y = -3.975f + 0.1f * b;  // 10 cm apart (every neighbour pair is tested), cell centres
+    p.z = 0.0f;
+    if (b == mixed) {  // 70 % of the way along its ray to the path
+      p.x = 0.7f * p.x;
+      p.y = 0.7f * p.y;
+      p.z = 0.5f - 0.7f * 0.5f;
+    }
+    p.range = std::sqrt(p.x * p.x + p.y * p.y + (p.z - 0.5f) * (p.z - 0.5f));
+    p.beam = b;
+    sw.points.push_back(p);
+  }
+  const SweepPoint veil = sw.points[mixed];
+  TraversabilityGridConfig cfg = smallConfig();
+  cfg.line_ground_reference = false;
+  cfg.max_range_m = 0.0;
+  TraversabilityGrid filtered(cfg);
+  cfg.veil_angle_deg = 0.0;
+  TraversabilityGrid raw(cfg);
+  ASSERT_TRUE(filtered.update(sw, Eigen::Isometry3d::Identity()));
+  ASSERT_TRUE(raw.update(sw, Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(filtered.stats().points_veiled, 1u);
+  EXPECT_EQ(filtered.stats().points_inserted + 1, raw.stats().points_inserted);
+  EXPECT_EQ(raw.stats().points_veiled, 0u);
+  TraversabilityCell c;
+  EXPECT_FALSE(filtered.cellAt(veil.x, veil.y, &c));              // the veil is gone
+  EXPECT_NEAR(at(raw, veil.x, veil.y).abs_height, 0.15, 1e-4);    // without it: a 15 cm "obstacle"
+  EXPECT_NEAR(at(filtered, 3.025, 3.925).abs_height, 0.0, 1e-6);  // grazing path points kept
+  EXPECT_TRUE(filtered.cellAt(3.025, -3.975 + 0.1 * (mixed - 1), &c));  // the veil's neighbours
+  EXPECT_TRUE(filtered.cellAt(3.025, -3.975 + 0.1 * (mixed + 1), &c));  // stay
+
+  // The test needs only ranges and points (a cloud from a message has no viewpoints): the
+  // same veil is found without them; points without a range are not tested.
+  Sweep bare = sw;
+  bare.rows.clear();
+  TraversabilityGrid g(smallConfig());
+  ASSERT_TRUE(g.update(bare, Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(g.stats().points_veiled, 1u);
+  for (SweepPoint& p : bare.points) p.range = 0.f;
+  TraversabilityGrid no_range(smallConfig());
+  ASSERT_TRUE(no_range.update(bare, Eigen::Isometry3d::Identity()));
+  EXPECT_EQ(no_range.stats().points_veiled, 0u);
+
+  TraversabilityGridConfig bad = smallConfig();
+  std::string why;
+  bad.veil_angle_deg = 50.0;
+  EXPECT_FALSE(bad.validate(&why));
+  EXPECT_NE(why.find("veil_angle_deg"), std::string::npos);
+  bad = smallConfig();
+  bad.veil_min_gap_m = -0.1;
+  EXPECT_FALSE(bad.validate(&why));
+}

@@ -6,8 +6,8 @@
 /// the cell's true position (the odom frame drifts: each cell is mapped with the true
 /// map->odom of the moment it was first observed).
 ///
-/// Truth classes (per sample point of a cell's footprint, then a majority vote, ties to the
-/// more severe class):
+/// Truth classes, per sample point of a cell's footprint; the cell takes the most severe class
+/// among its samples (TerrainTruthConfig::severest, the default), or their majority:
 ///   non-navigable: under a primitive whose bottom is below the robot's support + clearance
 ///     (boxes, walls, trunks, columns, bushes; tree crowns are above it), a curb, or a support
 ///     height more than phi above or below the robot's support (elevated sidewalks, ditches);
@@ -30,7 +30,14 @@ class RemissionClassifier;
 struct TerrainTruthConfig {
   double phi_m = 0.10;        ///< [m] support step to the robot's support that makes a cell non-navigable
   double clearance_m = 1.5;   ///< [m] primitives starting higher above the robot's support are overhangs
-  int samples_per_axis = 3;   ///< truth samples per cell edge (3 x 3 over the footprint)
+  /// Truth samples per cell edge (5 x 5 over the footprint: 1 cm apart, so the severest rule
+  /// sees a curb reaching 5 mm into the cell; 3 x 3 missed the outer 8 mm).
+  int samples_per_axis = 5;
+  /// A cell's class is the most severe one any of its samples has: the grid's methods take
+  /// the largest height in a cell, and a curb or a lawn anywhere in a cell is in the robot's
+  /// way there (an obstacle anywhere in a cell blocks it, as in a costmap). false: the
+  /// majority of the samples, ties to the more severe class. TerrainCellTruth has both.
+  bool severest = true;
   bool validate(std::string* why) const;
 };
 
@@ -41,8 +48,10 @@ TerrainClass truthClassAt(const sim::World& world, double x, double y, double ro
 /// A cell's truth from samples over its footprint (centre cx, cy in the map frame, edge
 /// `resolution`, rotated by `yaw` from the map axes).
 struct TerrainCellTruth {
-  TerrainClass cls = TerrainClass::Unknown;
-  bool unanimous = false;  ///< every sample of the footprint agreed
+  TerrainClass cls = TerrainClass::Unknown;  ///< by the config's rule (severest or majority)
+  /// The samples' majority, ties to the more severe class.
+  TerrainClass majority = TerrainClass::Unknown;
+  bool unanimous = false;  ///< every sample of the footprint agreed (then both rules agree)
   /// The centre of an adjacent cell has another class: the cell touches a class border, where
   /// a grid cell mixes both sides (obstacle faces spill into the next cell, range noise).
   bool border = true;
@@ -91,9 +100,11 @@ using TerrainCellCallback = std::function<void(const TerrainCellSample&)>;
 bool simulateTerrainCells(const TerrainDriveConfig& config, const TerrainCellCallback& cb,
                           TerrainDriveInfo* info, std::string* err);
 
-/// The training pattern of a cell: only interior cells (TerrainCellTruth::interior) with a
-/// method-2 value, like hand-picked patterns (no class-border cells). False otherwise.
-bool patternOf(const TerrainCellSample& cell, TerrainPattern* out);
+/// The training pattern of a cell with a method-2 value whose truth samples all agree
+/// (TerrainCellTruth::unanimous): interior cells only (TerrainCellTruth::interior, like
+/// hand-picked patterns), or with `include_borders` also the unanimous cells beside another
+/// class (the street at a curb's foot, the curb's rim: a step's two sides). False otherwise.
+bool patternOf(const TerrainCellSample& cell, TerrainPattern* out, bool include_borders = false);
 
 /// Draws `count` patterns from `pool`, a third of each class (fewer if a class has fewer),
 /// deterministic in `seed`, in random order; count % 3 extra patterns go to the first classes.

@@ -45,6 +45,12 @@ struct TerrainMlpConfig {
   /// [m] inputs are clipped to this before scaling: above it everything is an obstacle, and a
   /// wall's 1.5 m would otherwise dominate the input scale of 2-10 cm differences.
   double input_clip_m = 0.5;
+  /// [m] > 0: each clipped input h enters as asinh(h / s) before standardization (linear below
+  /// s, logarithmic above). Heights that matter span two decades: the path at 2-7 mm, low
+  /// grass at 1-4 cm, curbs at 12 cm, walls clipped at 50 cm. Linear and standardized, the
+  /// path-grass gap is 0.15 of the inputs' spread, so the units' transitions there stay soft
+  /// and the 402040 rule leaves cells between them unknown. 0 = linear (model version 1).
+  double input_asinh_scale_m = 0.005;
   uint64_t seed = 1;  ///< initial weights and pattern order (same seed -> same network)
   MlpDecisionRule rule;
   bool validate(std::string* why) const;
@@ -93,6 +99,8 @@ class TerrainMlp {
                     std::string* err);
 
   bool trained() const { return hidden_ > 0; }
+  /// [m] the input transform's scale (TerrainMlpConfig::input_asinh_scale_m); 0 = linear.
+  double inputAsinhScale() const { return asinh_scale_; }
   int hidden() const { return hidden_; }
   const MlpDecisionRule& rule() const { return rule_; }
   void setRule(const MlpDecisionRule& r) { rule_ = r; }
@@ -121,6 +129,7 @@ class TerrainMlp {
 
  private:
   void scaleInputs(double abs_height, double rel_height, Eigen::Vector2d* x) const;
+  static double transformInput(double h, double clip, double asinh_scale);
 
   int hidden_ = 0;
   Eigen::MatrixXd w1_;  ///< hidden x 2
@@ -128,6 +137,7 @@ class TerrainMlp {
   Eigen::MatrixXd w2_;  ///< 3 x hidden
   Eigen::VectorXd b2_;  ///< 3
   Eigen::Vector2d clip_ = Eigen::Vector2d::Constant(0.5);
+  double asinh_scale_ = 0.0;  ///< [m] 0 = linear inputs
   Eigen::Vector2d offset_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d scale_ = Eigen::Vector2d::Ones();
   MlpDecisionRule rule_;

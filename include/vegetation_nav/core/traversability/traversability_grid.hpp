@@ -52,6 +52,16 @@ struct TraversabilityGridConfig {
   double reference_inlier_m = 0.03;      ///< [m] corridor points this close to the fit are ground
   double max_reference_offset_m = 0.06;  ///< [m] |a| (1 deg of pitch at 3.4 m)
   double max_reference_slope = 0.05;     ///< |b| (about 3 deg of roll)
+  /// [deg] Organized sweeps: a point whose segments to its adjacent beams'
+  /// points lie within this angle of its own ray (all that are tested, at least one) is a
+  /// mixed pixel (veil) and is left out. A beam
+  /// whose footprint straddles a depth edge (a curb's rim, a box's side) returns a range in
+  /// between, a point on the ray hanging in the air in front of the far surface: over the path
+  /// it reads as an obstacle up to the edge's height, tens of cm from the edge. Ground seen
+  /// within max_range_m of a -10 deg scan line makes angles above 35 deg. 0 = off.
+  double veil_angle_deg = 10.0;
+  /// [m] adjacent points closer than this are not tested (range noise, not an edge).
+  double veil_min_gap_m = 0.05;
   bool validate(std::string* why) const;
   void visit(ConfigVisitor& v);  ///< names, ranges and docs (nodelet params, --set)
 };
@@ -65,6 +75,7 @@ struct TraversabilityGridStats {
   uint64_t points_invalid = 0;       ///< NaN / inf coordinates
   uint64_t points_too_high = 0;      ///< > max_height_m above the robot's plane
   uint64_t points_beyond_range = 0;  ///< > max_range_m from the robot
+  uint64_t points_veiled = 0;        ///< mixed pixels at depth edges (veil_angle_deg)
   uint64_t points_outside = 0;       ///< outside the window
   uint64_t scrolls = 0;              ///< window moves
   uint64_t jumps = 0;                ///< moves by a whole window or more (pose jump): all cleared
@@ -172,6 +183,8 @@ class TraversabilityGrid {
   /// there are too few corridor points.
   bool fitLineGround(const std::vector<SweepPoint>& points, std::size_t first, std::size_t n,
                      double* a, double* b);
+  /// veiled_[k] = 1 for the mixed pixels of line `r` (all 0 when the filter is off).
+  void markVeiled(const Sweep& sweep, uint32_t r);
   bool inWindow(int64_t gx, int64_t gy) const;
   bool inInterior(int64_t gx, int64_t gy) const;
   std::size_t slot(int64_t gx, int64_t gy) const;
@@ -190,6 +203,7 @@ class TraversabilityGrid {
   Eigen::Vector3d lateral_ = Eigen::Vector3d::UnitY();  ///< robot's left, in the plane
   Eigen::Vector3d forward_ = Eigen::Vector3d::UnitX();
   std::vector<double> fit_lat_, fit_dz_, fit_tmp_;
+  std::vector<uint8_t> veiled_;
 };
 
 }  // namespace vegetation_nav
