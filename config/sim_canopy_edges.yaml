@@ -1,7 +1,8 @@
 # The built-in (turbid) grass canopy of config/sim_canopy.yaml with footprint mixing at lawn
 # edges (sim::CanopyConfig::edge_mixing; docs/simulator.md, "Footprint at lawn edges"): a beam
 # footprint across grass and pavement returns one echo, the parts' powers added, the range their
-# power centroid. `--canopy config/sim_canopy_edges.yaml` for simulate and the evaluate_* tools.
+# power centroid. The default since 2026-12-24 (a gtest keeps this file equal to the defaults);
+# it stays for the measurements and commands that name it.
 volume: true                            # false = opaque canopy top (config/sim_canopy_opaque.yaml)
 edge_mixing: true                       # a beam footprint across a lawn edge returns both sides (core/sim/footprint.hpp)
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf

@@ -1,7 +1,7 @@
 # The grass canopy before issue 12: the built-in defaults of config/sim_canopy.yaml with the
 # turbid medium off, so the canopy top is an opaque surface (the envelope) and a grass return
 # lies on it. For comparisons (docs/simulator.md, "Grass canopy"); a gtest checks that it
-# differs from the defaults in `volume` only. The sweep assembler's normals/max_residual was 0.01 (max_residual_far 0) for it.
+# differs from the defaults in `volume` and `edge_mixing` only. The sweep assembler's normals/max_residual was 0.01 (max_residual_far 0) for it.
 volume: false                           # true = turbid medium (the default)
 edge_mixing: false                      # true = footprints mix at lawn edges (config/sim_canopy_edges.yaml)
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf

@@ -1,11 +1,12 @@
 # Grass canopy of the simulated world, a turbid medium (sim::CanopyConfig; sources in
 # docs/simulator.md, "Grass canopy"). A beam's first return comes from a blade inside the
 # canopy: gap probability exp(-G * L(depth) / cos(theta)), L the cumulative leaf area index
-# from the top down, leaf area density growing as depth^p. Since issue 12 these are the
-# built-in defaults (config/sim_canopy.yaml; a gtest keeps the files equal): the file stays for
-# the measurements and commands that name it. config/sim_canopy_opaque.yaml is the canopy before.
+# from the top down, leaf area density growing as depth^p. The built-in defaults
+# (config/sim_canopy.yaml) without the footprint mixing at lawn edges, which became the default
+# on 2026-12-24 (a gtest checks that it differs in edge_mixing only): the world the
+# measurements that name it were made on. config/sim_canopy_opaque.yaml is the canopy before.
 volume: true
-edge_mixing: false                      # true = footprints mix at lawn edges (config/sim_canopy_edges.yaml)
+edge_mixing: false                      # the footprint's centre only (the default until 2026-12-24)
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf
 dry_grass_leaf_area_index: 2.5          # [m^2/m^2] dry, sparser patches
 tile_joint_grass_leaf_area_index: 1.5   # [m^2/m^2] tufts in tile joints

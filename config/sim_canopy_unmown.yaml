@@ -5,7 +5,7 @@
 # (and evaluate_remission / evaluate_map / label_bag). config/sim_canopy_turbid.yaml with 10 % of
 # the lawns in unmown patches of 8-15 cm (a gtest checks that it differs in unmown_share only).
 volume: true
-edge_mixing: false                      # true = footprints mix at lawn edges (config/sim_canopy_edges.yaml)
+edge_mixing: false                      # as config/sim_canopy_turbid.yaml
 grass_leaf_area_index: 4.5              # [m^2/m^2] dense mown turf
 dry_grass_leaf_area_index: 2.5          # [m^2/m^2] dry, sparser patches
 tile_joint_grass_leaf_area_index: 1.5   # [m^2/m^2] tufts in tile joints

@@ -33,7 +33,8 @@ void scanMsgs(const sim::SimScan& s, double t0, sensor_msgs::LaserScan* scan,
     truth_material->ranges = s.truth_range;
     truth_material->intensities.resize(s.truth_material.size());
     for (size_t i = 0; i < s.truth_material.size(); ++i)
-      truth_material->intensities[i] = static_cast<float>(static_cast<uint8_t>(s.truth_material[i]));
+      truth_material->intensities[i] = sim::encodeTruthMaterial(
+          s.truth_material[i], i < s.truth_mixed_footprint.size() && s.truth_mixed_footprint[i]);
   }
   if (truth_incidence) {
     *truth_incidence = m;

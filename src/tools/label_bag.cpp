@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
   std::map<std::pair<int, int>, std::size_t> confusion;  // (label, material) of disagreements
   for (const auto& s : samples) {
     const Material m = s.tag < truth.size() ? truth[s.tag] : Material::None;
-    // A return across a lawn edge (--canopy with edge_mixing) has no truth class: not scored.
+    // A return across a lawn edge (the canopy's edge_mixing) has no truth class: not scored.
     if (m == Material::None) {
       ++no_class;
       continue;

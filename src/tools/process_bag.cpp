@@ -15,20 +15,19 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
-
 #include <sys/resource.h>
-#include <cerrno>
-#include <ctime>
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <deque>
-#include <fstream>
-#include <sstream>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
+#include <deque>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -44,10 +43,11 @@
 #include "vegetation_nav/core/planning/global_planner.hpp"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/sim/material.hpp"
+#include "vegetation_nav/core/sim/sim_events.hpp"
 #include "vegetation_nav/ros/bag_reader.hpp"
 #include "vegetation_nav/ros/bag_writer.hpp"
-#include "vegetation_nav/ros/map_conversions.hpp"
 #include "vegetation_nav/ros/conversions.hpp"
+#include "vegetation_nav/ros/map_conversions.hpp"
 #include "vegetation_nav/ros/nodelet_configs.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
 #include "vegetation_nav/ros/tf_scan_front_end.hpp"
@@ -97,9 +97,16 @@ class TruthEvaluation {
         stride_(std::max(1, stride)) {}
 
   void addTruth(const sensor_msgs::LaserScan& m) {
+    // A mixed lawn-edge return is neither class (evaluate_remission leaves it out too).
     std::vector<Material> material(m.intensities.size());
-    for (std::size_t i = 0; i < m.intensities.size(); ++i)
-      material[i] = static_cast<Material>(static_cast<uint8_t>(m.intensities[i]));
+    for (std::size_t i = 0; i < m.intensities.size(); ++i) {
+      bool mixed = false;
+      material[i] = sim::decodeTruthMaterial(m.intensities[i], &mixed);
+      if (mixed) {
+        material[i] = Material::None;
+        ++mixed_returns_;
+      }
+    }
     truth_.add(m.header.stamp.toSec(), std::move(material), m.ranges);
     have_truth_ = true;
   }
@@ -142,10 +149,11 @@ class TruthEvaluation {
     char b[1024];
     std::snprintf(b, sizeof(b),
                   "eval_points_with_truth: %llu\neval_rows_matched: %llu\n"
-                  "eval_rows_without_truth: %llu\neval_rows_mismatched: %llu\n",
+                  "eval_rows_without_truth: %llu\neval_rows_mismatched: %llu\n"
+                  "eval_returns_mixed_footprint: %llu\n",
                   (unsigned long long)points_with_truth_, (unsigned long long)truth_.rowsMatched(),
                   (unsigned long long)truth_.rowsWithoutTruth(),
-                  (unsigned long long)truth_.rowsMismatched());
+                  (unsigned long long)truth_.rowsMismatched(), (unsigned long long)mixed_returns_);
     std::string r = b;
     if (!with_model) return r;
     const BinaryConfusion c = materials_confusion_.binary();
@@ -180,7 +188,7 @@ class TruthEvaluation {
   std::vector<Material> materials_;
   std::vector<TrainingSample> training_;
   MaterialConfusion materials_confusion_;
-  uint64_t points_with_truth_ = 0, no_evidence_ = 0, sweeps_unmatched_ = 0;
+  uint64_t points_with_truth_ = 0, no_evidence_ = 0, sweeps_unmatched_ = 0, mixed_returns_ = 0;
 };
 // ---------------------------------------------------------------------------------------
 

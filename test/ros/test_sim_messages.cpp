@@ -36,6 +36,29 @@ TEST(SimMessages, ScansCarryRemissionAndTheTruthScansTheirFields) {
   sensor_msgs::LaserScan only;
   sim_msgs::scanMsgs(s, 0.0, &only, nullptr, nullptr);
   EXPECT_DOUBLE_EQ(only.header.stamp.toSec(), 2.5);
+
+  // A mixed lawn-edge footprint travels with the material and decodes back; codes written
+  // without the flag (older bags) decode as unmixed; garbage is no material.
+  s.truth_mixed_footprint = {0, 1, 0};
+  sim_msgs::scanMsgs(s, 1000.0, nullptr, &mat, nullptr);
+  bool mixed = true;
+  EXPECT_EQ(sim::decodeTruthMaterial(mat.intensities[0], &mixed), Material::Asphalt);
+  EXPECT_FALSE(mixed);
+  EXPECT_EQ(sim::decodeTruthMaterial(mat.intensities[1], &mixed), Material::Grass);
+  EXPECT_TRUE(mixed);
+  EXPECT_EQ(sim::decodeTruthMaterial(mat.intensities[2], &mixed), Material::None);
+  EXPECT_FALSE(mixed);
+  for (int m = 0; m < static_cast<int>(Material::Count); ++m)
+    for (bool mx : {false, true}) {
+      bool back = !mx;
+      EXPECT_EQ(sim::decodeTruthMaterial(sim::encodeTruthMaterial(Material(m), mx), &back),
+                Material(m));
+      EXPECT_EQ(back, mx);
+    }
+  EXPECT_EQ(sim::decodeTruthMaterial(static_cast<float>(Material::Grass), &mixed), Material::Grass);
+  EXPECT_FALSE(mixed);
+  for (float bad : {-1.f, NAN, 127.f, 300.f, INFINITY})
+    EXPECT_EQ(sim::decodeTruthMaterial(bad, nullptr), Material::None) << bad;
 }
 
 TEST(SimMessages, FramesAndTransformsFollowRep105) {

@@ -47,12 +47,13 @@
 #include <map>
 #include <mutex>
 
+#include "bag_test_support.hpp"
 #include "vegetation_nav/core/map/grid_files.hpp"
 #include "vegetation_nav/core/sim/material.hpp"
+#include "vegetation_nav/core/sim/sim_events.hpp"
 #include "vegetation_nav/core/sim/world.hpp"
 #include "vegetation_nav/core/sweep/sweep.hpp"
 #include "vegetation_nav/ros/sweep_conversions.hpp"
-#include "bag_test_support.hpp"
 
 using namespace vegetation_nav;
 using namespace vegetation_nav::bag_test;
@@ -228,7 +229,11 @@ TEST_F(PipelineBag, SweepsAndClassificationFromSimulatedBag) {
     } else if (t == "/truth/material") {
       if (auto m = mi.instantiate<sensor_msgs::LaserScan>()) {
         TruthScan& ts = truth[m->header.stamp.toNSec()];
-        for (float v : m->intensities) ts.material.push_back(uint8_t(v));
+        for (float v : m->intensities) {  // a mixed lawn-edge return is neither class
+          bool mixed = false;
+          const Material mat = sim::decodeTruthMaterial(v, &mixed);
+          ts.material.push_back(uint8_t(mixed ? Material::None : mat));
+        }
         ts.range = m->ranges;
       }
     } else if (t == "/joint_states") {

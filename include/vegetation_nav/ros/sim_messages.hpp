@@ -39,7 +39,8 @@ geometry_msgs::TransformStamped tfMsg(const ros::Time& t, const std::string& par
 tf2_msgs::TFMessage platformTf(const sim::SimPlatformInfo& p, const ros::Time& t);
 
 /// /scan, shifted to ROS time t0 + sim time. `truth_material` (ranges = noise-free range, NaN
-/// = no hit; intensities = Material id) and `truth_incidence` (intensities = true incidence
+/// = no hit; intensities = sim::encodeTruthMaterial: the Material id, + 128 for a mixed
+/// lawn-edge footprint) and `truth_incidence` (intensities = true incidence
 /// [rad]) may be null.
 void scanMsgs(const sim::SimScan& s, double t0, sensor_msgs::LaserScan* scan,
               sensor_msgs::LaserScan* truth_material, sensor_msgs::LaserScan* truth_incidence);

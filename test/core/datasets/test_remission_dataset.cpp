@@ -44,7 +44,7 @@ TEST(RemissionDataset, LawnEdgeReturnsHaveNoClass) {
   EXPECT_LE(none, info.returns_mixed_footprint);
   EXPECT_GE(none, info.returns_mixed_footprint / 2);
 
-  c.canopy_file.clear();  // the built-in canopy: no mixing
+  c.canopy_file = findPackageFile("config/sim_canopy_turbid.yaml");  // no mixing
   SimSweepInfo plain;
   ASSERT_TRUE(simulateSweeps(
       c, [](const Sweep&, const std::vector<Material>&) {}, &plain, &err))

@@ -148,26 +148,29 @@ TEST(SimCanopy, ConfigFileEqualsDefaultsAndBadInputIsRejected) {
   CanopyConfig f;
   ASSERT_TRUE(f.load("../config/sim_canopy.yaml", &why)) << why;
   EXPECT_EQ(f.toString(), CanopyConfig().toString());
-  // the turbid file equals the defaults (the turbid medium since issue 12), the opaque one
-  // differs from them in `volume` only, the unmown one from the turbid one in `unmown_share` only
+  // the turbid file is the defaults without lawn-edge footprints (the default until they
+  // became one), the opaque one differs from the turbid one in `volume` only, the unmown one from
+  // it in `unmown_share` only
   CanopyConfig t, u, o;
   ASSERT_TRUE(t.load("../config/sim_canopy_turbid.yaml", &why)) << why;
   ASSERT_TRUE(u.load("../config/sim_canopy_unmown.yaml", &why)) << why;
   ASSERT_TRUE(o.load("../config/sim_canopy_opaque.yaml", &why)) << why;
   EXPECT_TRUE(t.volume);
+  EXPECT_FALSE(t.edge_mixing);
+  t.edge_mixing = true;
   EXPECT_EQ(t.toString(), CanopyConfig().toString());
+  t.edge_mixing = false;
   EXPECT_GT(u.unmown_share, 0.0);
   u.unmown_share = t.unmown_share;
   EXPECT_EQ(u.toString(), t.toString());
   EXPECT_FALSE(o.volume);
   o.volume = true;
-  EXPECT_EQ(o.toString(), CanopyConfig().toString());
-  // the edges file: the defaults with footprint mixing at lawn edges
+  EXPECT_EQ(o.toString(), t.toString());
+  // the edges file: the defaults (footprint mixing at lawn edges)
   CanopyConfig ed;
   ASSERT_TRUE(ed.load("../config/sim_canopy_edges.yaml", &why)) << why;
   EXPECT_TRUE(ed.edge_mixing);
-  EXPECT_FALSE(CanopyConfig().edge_mixing);
-  ed.edge_mixing = false;
+  EXPECT_TRUE(CanopyConfig().edge_mixing);
   EXPECT_EQ(ed.toString(), CanopyConfig().toString());
   CanopyConfig r;
   ASSERT_TRUE(r.parse(r.toString(), &why)) << why;

@@ -94,7 +94,7 @@ TEST(SimFootprint, LawnEdgeMixesPowerAndRange) {
   EXPECT_GE(mixed, 4);
   EXPECT_GE(between, 2);
 
-  // Off (the canopy's edge_mixing, the default; or the sensor's footprint_max_step = 0): the
+  // Off (the canopy's edge_mixing false; or the sensor's footprint_max_step = 0): the
   // centre alone, whatever the footprint covers.
   const World plain = edgeWorld(false);
   LaserSensorConfig no_step;

@@ -28,6 +28,27 @@ struct SimScan {
   std::vector<uint8_t> truth_mixed_footprint;
 };
 
+/// The per-beam truth code of /truth/material (bags, sim_live): the Material id, plus
+/// kTruthMixedFlag when the footprint was mixed (truth_mixed_footprint). Bags written before
+/// the flag carry the id alone and decode as unmixed.
+constexpr int kTruthMixedFlag = 128;
+static_assert(static_cast<int>(Material::Count) < kTruthMixedFlag,
+              "material ids must fit in 7 bits");
+inline float encodeTruthMaterial(Material m, bool mixed) {
+  return static_cast<float>(static_cast<int>(m) + (mixed ? kTruthMixedFlag : 0));
+}
+/// None for codes that are no material (negative, NaN, out of range).
+inline Material decodeTruthMaterial(float code, bool* mixed) {
+  if (mixed) *mixed = false;
+  if (!(code >= 0.f && code < 2.f * kTruthMixedFlag)) return Material::None;
+  int c = static_cast<int>(code);
+  if (c >= kTruthMixedFlag) {
+    c -= kTruthMixedFlag;
+    if (mixed) *mixed = true;
+  }
+  return c < static_cast<int>(Material::Count) ? static_cast<Material>(c) : Material::None;
+}
+
 /// XSens MTi sample in base_link-aligned axes (z up, gravity included: a_z ~ +9.81 at rest).
 struct SimImu {
   double stamp = 0.0;                ///< [s]

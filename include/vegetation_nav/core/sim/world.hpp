@@ -47,11 +47,10 @@ struct CanopyConfig {
   double unmown_share = 0.0;
   double unmown_height_min_m = 0.08;  ///< [m] canopy height range of unmown patches (one
   double unmown_height_max_m = 0.15;  ///< [m] height per patch, varying smoothly between them)
-  /// true: a beam footprint across a lawn edge returns the mix of both sides (core/sim/
-  /// footprint.hpp; config/sim_canopy_edges.yaml); false (default): the footprint's centre.
-  /// Not yet the default: bags do not carry the mixed-return flag, so process_bag's truth scores
-  /// those returns as errors (the demo chain's precision 99.96 -> 99.37 %; docs/simulator.md).
-  bool edge_mixing = false;
+  /// true (default since issue 12): a beam footprint across a lawn edge returns the mix of both
+  /// sides (core/sim/footprint.hpp); false: the footprint's centre (config/sim_canopy_turbid.yaml,
+  /// config/sim_canopy_opaque.yaml).
+  bool edge_mixing = true;
   /// Leaf area index for a ground material (0 = no canopy volume).
   double leafAreaIndex(Material m) const;
   bool validate(std::string* why) const;

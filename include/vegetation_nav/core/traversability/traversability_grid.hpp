@@ -179,8 +179,8 @@ class TraversabilityGrid {
   bool begin(const Eigen::Isometry3d& fixed_T_base);
   /// `offset` [m] is subtracted from the point's height (line ground reference).
   void insert(float x, float y, float z, double offset = 0.0);
-  /// Fits the corridor ground of points[first, first + n): dz = a + b * lateral. False if
-  /// there are too few corridor points.
+  /// Fits the corridor ground of points[first, first + n): dz = a + b * lateral, without the
+  /// points markVeiled() flagged for that line. False if there are too few corridor points.
   bool fitLineGround(const std::vector<SweepPoint>& points, std::size_t first, std::size_t n,
                      double* a, double* b);
   /// veiled_[k] = 1 for the mixed pixels of line `r` (all 0 when the filter is off).
