@@ -168,3 +168,37 @@ TEST(TerrainDrive, ShortHataDriveScoresCellsAgainstTruth) {
   EXPECT_LE(info.max_side_records, 2 * window);
   EXPECT_EQ(info.grid_bytes, window * 20u);
 }
+
+// The simulated LMS291 returns mixed pixels at depth edges (curb rims, box sides): points on the
+// ray in front of the far surface. Over the street method 1 reads them as obstacles; the grid's
+// veil filter drops them (40 s of hata seed 3: 0.56 % of the street cells blocked -> 0.14 %).
+TEST(TerrainDrive, VeilFilterFreesTheStreetInFrontOfCurbs) {
+  auto falseObstacles = [](double veil_angle_deg, TerrainDriveInfo* info) {
+    TerrainDriveConfig c;
+    c.sim.seed = 3;
+    c.sim.duration = 40.0;
+    c.grid.veil_angle_deg = veil_angle_deg;
+    uint64_t street = 0, blocked = 0;
+    std::string err;
+    EXPECT_TRUE(simulateTerrainCells(
+        c,
+        [&](const TerrainCellSample& s) {
+          // Street cells away from class borders (beside a curb, its face's points spill over).
+          if (s.truth.cls != TerrainClass::Navigable || !s.truth.interior()) return;
+          ++street;
+          blocked += s.cell.index_abs == 0.f;  // method 1: a veil is a point in the air
+        },
+        info, &err))
+        << err;
+    EXPECT_GT(street, 5000u);
+    return double(blocked) / double(street);
+  };
+  TerrainDriveInfo with, without;
+  const double on = falseObstacles(10.0, &with), off = falseObstacles(0.0, &without);
+  std::printf("street cells at method-1 index 0: veil filter off %.5f, on %.5f; veiled %llu\n", off,
+              on, static_cast<unsigned long long>(with.grid.points_veiled));
+  EXPECT_EQ(without.grid.points_veiled, 0u);
+  EXPECT_GT(with.grid.points_veiled, 100u);
+  EXPECT_LT(with.grid.points_veiled, with.grid.points_inserted / 100);  // 1 % at most: the edges
+  EXPECT_LT(on, 0.5 * off);
+}
