@@ -440,6 +440,38 @@ int main(int argc, char** argv) {
                 row ? double(all.confusion[t][t]) / double(row) : 0.0);
   }
 
+  // The errors by kind (docs/traversability.md, "what is left"): unknown at a class border (step
+  // cells), path and grass confused inside the classes, unknown inside, street beside an
+  // obstacle called non-navigable (its face's points), everything else.
+  {
+    uint64_t unknown_border = 0, unknown_interior = 0, path_grass = 0, street_blocked = 0,
+             other = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const EvalCell& c = cells[i];
+      const TerrainClass d = dec[i];
+      if (d == c.truth) continue;
+      const bool pg =
+          (c.truth == TerrainClass::Navigable && d == TerrainClass::PartiallyNavigable) ||
+          (c.truth == TerrainClass::PartiallyNavigable && d == TerrainClass::Navigable);
+      if (d == TerrainClass::Unknown)
+        ++(c.interior ? unknown_interior : unknown_border);
+      else if (pg && c.interior)
+        ++path_grass;
+      else if (!c.interior && c.truth == TerrainClass::Navigable && d == TerrainClass::NonNavigable)
+        ++street_blocked;
+      else
+        ++other;
+    }
+    std::printf(
+        "mlp_cells_errors_unknown_border: %llu\nmlp_cells_errors_unknown_interior: %llu\n"
+        "mlp_cells_errors_path_grass_interior: %llu\n"
+        "mlp_cells_errors_street_blocked_border: %llu\nmlp_cells_errors_other: %llu\n",
+        static_cast<unsigned long long>(unknown_border),
+        static_cast<unsigned long long>(unknown_interior),
+        static_cast<unsigned long long>(path_grass),
+        static_cast<unsigned long long>(street_blocked), static_cast<unsigned long long>(other));
+  }
+
   // Where the errors are: by true material, by the cell's point count and by range.
   {
     std::map<std::string, std::pair<uint64_t, uint64_t>> by_mat, by_pts, by_range;
