@@ -52,13 +52,13 @@ struct TraversabilityGridConfig {
   double reference_inlier_m = 0.03;      ///< [m] corridor points this close to the fit are ground
   double max_reference_offset_m = 0.06;  ///< [m] |a| (1 deg of pitch at 3.4 m)
   double max_reference_slope = 0.05;     ///< |b| (about 3 deg of roll)
-  /// [deg] Organized sweeps: a point whose segments to its adjacent beams'
-  /// points lie within this angle of its own ray (all that are tested, at least one) is a
-  /// mixed pixel (veil) and is left out. A beam
-  /// whose footprint straddles a depth edge (a curb's rim, a box's side) returns a range in
-  /// between, a point on the ray hanging in the air in front of the far surface: over the path
-  /// it reads as an obstacle up to the edge's height, tens of cm from the edge. Ground seen
-  /// within max_range_m of a -10 deg scan line makes angles above 35 deg. 0 = off.
+  /// [deg] Organized sweeps: a point whose segments to its adjacent beams' points lie within
+  /// this angle of its own ray (all that are tested, at least one) is a mixed pixel (veil) and
+  /// is left out. A beam whose footprint straddles a depth edge (a curb's rim, a box's side)
+  /// returns a range in between, a point on the ray hanging in the air in front of the far
+  /// surface: over the path it reads as an obstacle up to the edge's height, tens of cm from
+  /// the edge. Ground seen within max_range_m of a -10 deg scan line makes angles above 35 deg.
+  /// 0 = off.
   double veil_angle_deg = 10.0;
   /// [m] adjacent points closer than this are not tested (range noise, not an edge).
   double veil_min_gap_m = 0.05;
