@@ -4,10 +4,13 @@
 #
 # Geometry / timing (LMS291 datasheet: 180 deg, 1 deg or 0.5 deg, 75 Hz mirror, 80 m max range,
 # +-35 mm systematic / 10 mm statistical error). time_increment = 1/rate * inc / mirror_fov.
-# Returns: detected if P/P_ref >= min_power (LMS291: ~30 m at 10 % reflectance).
+# Returns: detected if P/P_ref >= min_power: ~37 m at 10 % reflectance with this response (the
+# datasheet: 30 m); no lower, so that dark asphalt at grazing incidence ~1 m away still returns.
 # Remission: P = rho_eff * N(R) / R^2 (normalised to a white target at normal incidence at
 # near_range); N(R) = n0 min(1, (R/Rn)^2) + (1 - n0) q / (1 + q), q = (R/Rn)^k, is the
-# near-range receiver response (n0 = near_floor: below ~1.5 m the received power is flat);
+# near-range receiver response (n0 = near_floor: below 1 m the received power is nearly flat,
+# 0.8 of its 1 m value at 0.5 m; it rises ~40-fold from 1 m to its peak at ~3 m, so vegetation
+# 1-2 m away reads as dark as street 3-5 m away: the paper's Fig. 2; docs/simulator.md);
 # remission = remission_max * (1 - exp(-remission_gain * P)) plus relative and floor noise.
 # Per material (905 nm): reflectance (diffuse), variation (+- relative, per patch),
 # incidence_exponent n in cos(alpha)^n (1 = Lambertian, < 1 = volume scattering of a canopy),
@@ -30,9 +33,9 @@ min_power: 0.001
 beam_divergence_deg: 0.25
 mixed_pixel_min_jump: 0.15
 footprint_max_step: 0.1
-near_range: 3.2
-near_exponent: 4.5
-near_floor: 0
+near_range: 2.6
+near_exponent: 8
+near_floor: 0.012
 remission_max: 8000
 remission_gain: 3
 remission_noise: 0.04

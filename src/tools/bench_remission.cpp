@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
     SvmTrainConfig c;
     c.log2_step = 2;
     c.max_train_samples = 20000;
+    c.feature_asinh_scale = remissionFeatureAsinhScale();  // as the tools train it
     std::shared_ptr<const SvmClassifier> svm(SvmClassifier::train(X, y, c, nullptr, &err));
     if (!svm || !clf.setModel(svm, &err) || !plain.setModel(svm, &err)) {
       std::fprintf(stderr, "bench_remission: %s\n", err.c_str());

@@ -65,9 +65,8 @@ void usage() {
                "                      turbid; config/sim_canopy_opaque.yaml: opaque top)\n"
                "  --sensor FILE       laser model of every simulated world (default: built-in\n"
                "                      LMS291 = config/sensors/lms291.yaml)\n"
-               "  --remission-asinh-scale S  the SVM sees asinh(remission / S) (0, the default:\n"
-               "                      the raw remission; 500 for a dark near range, see\n"
-               "                      config/sensors/lms291_dark_near.yaml)\n"
+               "  --remission-asinh-scale S  the SVM sees asinh(remission / S) (default 200;\n"
+               "                      0 = the raw remission; docs/remission.md)\n"
                "  --set NAME=VALUE, --config FILE  sweep_assembler/<param> for every drive\n"
                "                      (e.g. sweep_assembler/normals/max_residual=0.015)\n");
 }
@@ -124,7 +123,7 @@ struct Options {
   std::string canopy_file;  ///< simulated worlds' grass canopy; empty = built-in
   std::string sensor_file;  ///< simulated worlds' laser model; empty = built-in
   /// [raw] remission feature transform (--remission-asinh-scale); 0 = linear
-  double asinh_scale = 0.0;
+  double asinh_scale = kRemissionAsinhScale;
   SweepAssemblerConfig assembler;  ///< --set sweep_assembler/...: every simulated drive
 };
 

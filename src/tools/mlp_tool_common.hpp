@@ -205,6 +205,7 @@ inline std::shared_ptr<RemissionClassifier> trainTruthRemission(
   tc.max_search_samples = 3000;
   tc.max_train_samples = 20000;
   tc.seed = seed * 7919 + 17;
+  tc.feature_asinh_scale = remissionFeatureAsinhScale();
   const SvmClassifier::Progress progress = [quiet](const SvmGridPoint& g, std::size_t done,
                                                    std::size_t total) {
     if (!quiet || done == total)

@@ -32,9 +32,9 @@ void usage() {
       "  --search-samples N   stratified subsample for the grid search (3000, 0 = all)\n"
       "  --train-samples N    stratified subsample for the final model (20000, 0 = all)\n"
       "  --coarse             log2 step 2 instead of the paper's full grid\n"
-      "  --remission-asinh-scale S  the SVM sees asinh(remission / S): relative plus floor\n"
-      "                       noise, near and far ranges alike (0, the default: the raw\n"
-      "                       remission; 500 suits the LMS291 model, docs/remission.md)\n"
+      "  --remission-asinh-scale S  the SVM sees asinh(remission / S), so the dark near\n"
+      "                       range is resolved as well as the far one (default 200;\n"
+      "                       0 = the raw remission; docs/remission.md)\n"
       "  --log2-l, --log2-c   grid ranges (paper: -15:3 and -5:15)\n"
       "  --coverage-bins R,I,M     bins of the training-coverage mask over the feature box\n"
       "                            (default 16,12,24); points in bins with fewer than\n"
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   double max_range = 5.0, min_probability = 0.0;
   SvmTrainConfig tc;
   tc.max_train_samples = 20000;
-  double asinh_scale = 0.0;
+  double asinh_scale = kRemissionAsinhScale;
   RemissionCoverageConfig cc;
   bool have_box = false;
   double box[3][2] = {{0, 0}, {0, 0}, {0, 0}};

@@ -89,36 +89,30 @@ TEST(SimSensor, DefaultsValidateAndConfigFilesParse) {
   EXPECT_DOUBLE_EQ(u.near_floor, 0.0);  // a file that names it keeps its own response
 }
 
-// The darker near range (issue 12) is the default file with another near-range response only,
-// and its floor keeps the received power flat close to the scanner.
-TEST(SimSensor, DarkNearRangeVariantDiffersInTheResponseOnly) {
-  LaserSensorConfig dark;
-  std::string why;
-  ASSERT_TRUE(dark.load("../config/sensors/lms291_dark_near.yaml", &why)) << why;
-  EXPECT_GT(dark.near_floor, 0.0);
-  LaserSensorConfig same = dark;
+// The near-range response (issue 12): its floor keeps the received power flat close to the
+// scanner, it rises steeply to a peak near 3 m, and vegetation 1-2 m away reads as dark as
+// street 4-5 m away (the paper's Fig. 2), where 1/R^2 alone would make it the brightest.
+TEST(SimSensor, NearRangeResponseDarkensNearVegetation) {
   const LaserSensorConfig d;
-  same.near_range = d.near_range;
-  same.near_exponent = d.near_exponent;
-  same.near_floor = d.near_floor;
-  EXPECT_EQ(same.toString(), d.toString());
-  // below the knee the floor holds the power (N / R^2) within 25 % from 0.5 to 1 m, where
+  std::string why;
+  EXPECT_GT(d.near_floor, 0.0);
+  // below the knee the floor holds the power (N / R^2) within 30 % from 0.5 to 1 m, where
   // without it the power would fall by 2^(k - 2) towards the scanner; it rises beyond
-  LaserSensorConfig no_floor = dark;
+  LaserSensorConfig no_floor = d;
   no_floor.near_floor = 0.0;
-  const double p05 = relativePower(dark, 0.5, 0.5), p10 = relativePower(dark, 0.5, 1.0);
-  EXPECT_NEAR(p10 / p05, 1.0, 0.25);
+  const double p05 = relativePower(d, 0.5, 0.5), p10 = relativePower(d, 0.5, 1.0);
+  EXPECT_NEAR(p10 / p05, 1.0, 0.3);
   EXPECT_GT(relativePower(no_floor, 0.5, 1.0) / relativePower(no_floor, 0.5, 0.5), 10.0);
-  EXPECT_GT(relativePower(dark, 0.5, 3.0), 5.0 * p10);
-  EXPECT_NEAR(nearRangeResponse(dark, 100.0),
-              dark.near_floor + (1.0 - dark.near_floor) * nearRangeResponse(no_floor, 100.0),
-              1e-12);
-  // near vegetation reads as dark as street 4-5 m away (the paper's Fig. 2)
-  const double veg_near = expectedRemission(dark, Material::Grass, 1.2, 60 * kDeg);
-  const double street_far = expectedRemission(dark, Material::Asphalt, 4.5, 84 * kDeg);
+  EXPECT_GT(relativePower(d, 0.5, 3.0), 20.0 * p10);
+  EXPECT_GT(relativePower(d, 0.5, 3.0), relativePower(d, 0.5, 5.0));
+  EXPECT_NEAR(nearRangeResponse(d, 100.0),
+              d.near_floor + (1.0 - d.near_floor) * nearRangeResponse(no_floor, 100.0), 1e-12);
+  // near vegetation reads as dark as street 4-5 m away
+  const double veg_near = expectedRemission(d, Material::Grass, 1.2, 70 * kDeg);
+  const double street_far = expectedRemission(d, Material::Asphalt, 4.5, 84 * kDeg);
   EXPECT_LT(veg_near, 2.0 * street_far);
-  EXPECT_LT(expectedRemission(d, Material::Asphalt, 4.5, 84 * kDeg) * 3.0,
-            expectedRemission(d, Material::Grass, 1.2, 60 * kDeg));  // the default: far apart
+  // and at the same range it stays well apart from street (the SVM's range feature)
+  EXPECT_GT(veg_near, 3.0 * expectedRemission(d, Material::Asphalt, 1.2, 70 * kDeg));
   LaserSensorConfig bad;
   EXPECT_FALSE(bad.parse("near_floor: 1\n", &why));
   EXPECT_NE(why.find("near_floor"), std::string::npos) << why;
@@ -204,18 +198,30 @@ TEST(SimSensor, ClassesOverlapWithoutRangeAndSeparateWithIt) {
     (x.veg ? nv : ns) += 1;
   }
   const double thr = 0.5 * (mv / nv + ms / ns);
-  long near_veg = 0, near_veg_ok = 0;
+  long near_veg = 0, near_veg_ok = 0, near_ok = 0, far_n = 0, far_ok = 0;
   std::vector<Sample> near;
   for (const auto& x : test) {
-    if (x.range >= 3.0) continue;
+    const bool ok = (x.remission > thr) == x.veg;
+    if (x.range >= 3.0) {
+      ++far_n;
+      far_ok += ok;
+      continue;
+    }
     near.push_back(x);
+    near_ok += ok;
     if (x.veg) {
       ++near_veg;
       near_veg_ok += x.remission > thr;
     }
   }
   ASSERT_GT(near_veg, 1000);
+  ASSERT_GT(far_n, 1000);
   EXPECT_LT(static_cast<double>(near_veg_ok) / near_veg, 0.85);
+  // "especially in the near range": the rule does better beyond 3 m than within
+  const double near_acc = static_cast<double>(near_ok) / near.size();
+  const double far_acc = static_cast<double>(far_ok) / far_n;
+  std::printf("mean-threshold accuracy near %.4f far %.4f\n", near_acc, far_acc);
+  EXPECT_GT(far_acc, near_acc + 0.05);
   // even the best possible single threshold cannot separate the near range
   EXPECT_LT(bestThresholdAccuracy(near), 0.95);
 

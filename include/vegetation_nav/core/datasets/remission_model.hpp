@@ -62,11 +62,12 @@ struct RemissionModelTrainConfig {
   SvmTrainConfig svm;  ///< grid, folds, subsampling, seed
   RemissionCoverageConfig coverage;
   /// Defaults of the tools: a coarse grid (log2 step 2), 3000 search and 20000 training
-  /// samples at most.
+  /// samples at most, the asinh remission feature (kRemissionAsinhScale).
   RemissionModelTrainConfig() {
     svm.log2_step = 2;
     svm.max_search_samples = 3000;
     svm.max_train_samples = 20000;
+    svm.feature_asinh_scale = remissionFeatureAsinhScale();
   }
 };
 

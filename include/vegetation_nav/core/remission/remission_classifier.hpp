@@ -56,14 +56,17 @@ struct RemissionClassifierConfig {
   void visit(ConfigVisitor& v);  ///< names, ranges and docs (remission_config.cpp)
 };
 
-/// [raw units] Opt-in (train_remission / evaluate_remission --remission-asinh-scale): the
-/// remission feature scaled by asinh(remission / s) before the SVM (FeatureScaling). The
-/// scanner's remission noise is relative (speckle) plus an additive floor, and the remission
-/// law is multiplicative in reflectance and the near-range response, so near-range returns,
-/// tens of raw units apart, and far ones, thousands apart, get the same width in feature space.
-/// s = the noise floor over the relative noise (LMS291 model: 20 / 0.04). Models without the
-/// key (the default, and older ones) are linear.
-constexpr double kRemissionAsinhScale = 500.0;
+/// [raw units] The remission feature enters the SVM as asinh(remission / s) (FeatureScaling;
+/// the tools' default, --remission-asinh-scale 0 = raw). The remission law is multiplicative
+/// in reflectance and the near-range response, so returns of the dark near range, ~300 raw
+/// units apart (the LMS291 model: street ~90, vegetation ~380 at 1-1.5 m), and far ones,
+/// thousands apart, get comparable widths in feature space; linear, the near range is a sliver
+/// of the feature's span and the RBF cannot resolve it (precision 0.991 on the test world).
+/// s = 200 was chosen on validation worlds 5-9, no test seed: s = 100 misses the precision goal
+/// on world 5 (0.9980); 200 and 300 meet it on all five (worst 0.99902 / 0.99907), and 200 fits
+/// the training worlds better (mean 5-fold CV log loss 0.00261 / 0.00271; docs/remission.md).
+/// Models without the key (older ones) stay linear.
+constexpr double kRemissionAsinhScale = 200.0;
 
 /// SvmTrainConfig::feature_asinh_scale for (range, incidence, remission): only remission is
 /// transformed; s = 0 keeps it linear.

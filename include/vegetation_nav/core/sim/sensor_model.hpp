@@ -46,11 +46,11 @@ struct LaserSensorConfig {
   /// [m] with the canopy's edge_mixing on, the parts of a footprint across a lawn edge within
   /// this height of the centre's surface mix into one echo (core/sim/footprint.hpp); 0 = never
   double footprint_max_step = 0.1;
-  double near_range = 3.2;     ///< [m] Rn: the near-range response reaches 1/2 here
-  double near_exponent = 4.5;  ///< k: how steeply the response rises below Rn
+  double near_range = 2.6;   ///< [m] Rn: the near-range response reaches 1/2 here
+  double near_exponent = 8;  ///< k: how steeply the response rises below Rn
   /// n0: N(R) = n0 min(1, (R/Rn)^2) + (1 - n0) q / (1 + q), q = (R/Rn)^k: below the knee the
   /// received power stays at 2 rho n0 instead of falling as R^(k-2); 0 = no floor
-  double near_floor = 0.0;
+  double near_floor = 0.012;
   double remission_max = 8000.0;  ///< I_max: scanner's saturation value (raw units)
   double remission_gain = 3.0;    ///< gain: how quickly the detector saturates
   double remission_noise = 0.04;  ///< relative 1 sigma (speckle / shot noise)
