@@ -18,9 +18,10 @@
 #include <vector>
 
 #include "tool_args.hpp"
-#include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/datasets/remission_dataset.hpp"
+#include "vegetation_nav/core/datasets/remission_model.hpp"
 #include "vegetation_nav/core/learning/svm.hpp"
+#include "vegetation_nav/core/remission/remission_classifier.hpp"
 
 using namespace vegetation_nav;
 
@@ -148,10 +149,7 @@ int main(int argc, char** argv) {
       X.push_back({p.range, p.incidence, p.remission});
       y.push_back(p.label);
     }
-    SvmTrainConfig c;
-    c.log2_step = 2;
-    c.max_train_samples = 20000;
-    c.feature_asinh_scale = remissionFeatureAsinhScale();  // as the tools train it
+    const SvmTrainConfig c = RemissionModelTrainConfig().svm;  // as the tools train it
     std::shared_ptr<const SvmClassifier> svm(SvmClassifier::train(X, y, c, nullptr, &err));
     if (!svm || !clf.setModel(svm, &err) || !plain.setModel(svm, &err)) {
       std::fprintf(stderr, "bench_remission: %s\n", err.c_str());

@@ -18,6 +18,7 @@
 
 #include "tool_args.hpp"
 #include "vegetation_nav/core/datasets/remission_dataset.hpp"
+#include "vegetation_nav/core/datasets/remission_model.hpp"
 #include "vegetation_nav/core/learning/svm.hpp"
 #include "vegetation_nav/core/remission/remission_classifier.hpp"
 #include "vegetation_nav/core/traversability/terrain_dataset.hpp"
@@ -200,12 +201,9 @@ inline std::shared_ptr<RemissionClassifier> trainTruthRemission(
     X.push_back({p.range, p.incidence, p.remission});
     y.push_back(p.label);
   }
-  SvmTrainConfig tc;
-  tc.log2_step = 2;  // the coarse grid: the comparison needs a good model, not the best one
-  tc.max_search_samples = 3000;
-  tc.max_train_samples = 20000;
+  // The tools' defaults (the coarse grid: the comparison needs a good model, not the best one).
+  SvmTrainConfig tc = RemissionModelTrainConfig().svm;
   tc.seed = seed * 7919 + 17;
-  tc.feature_asinh_scale = remissionFeatureAsinhScale();
   const SvmClassifier::Progress progress = [quiet](const SvmGridPoint& g, std::size_t done,
                                                    std::size_t total) {
     if (!quiet || done == total)
