@@ -428,6 +428,15 @@ int main(int argc, char** argv) {
   std::printf("cells_truth_rule: %s\nmlp_cells_right_majority_truth: %.6f\n",
               s.drive.truth.severest ? "severest" : "majority", majority.rightShare());
   std::printf("mlp_cells_right_traversable_vs_not: %.6f\n", two_class.value());
+  {
+    // What any classifier of the two inputs could get right here at most (a lookup fitted on
+    // these very cells, 0.03 asinh units per bin): the goal's reach for the MLP's inputs.
+    std::vector<TerrainPattern> v;
+    v.reserve(cells.size());
+    for (const EvalCell& c : cells) v.push_back({c.abs_height, c.rel_height, c.truth});
+    const double scale = s.mlp.input_asinh_scale_m > 0 ? s.mlp.input_asinh_scale_m : 0.005;
+    std::printf("mlp_cells_right_bound_two_inputs: %.6f\n", twoInputAccuracyBound(v, scale, 0.03));
+  }
   for (int t = 0; t < kTerrainClasses; ++t) {
     uint64_t row = 0;
     for (int d = 0; d <= kTerrainClasses; ++d) row += all.confusion[t][d];

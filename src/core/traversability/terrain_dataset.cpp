@@ -1,6 +1,7 @@
 #include "vegetation_nav/core/traversability/terrain_dataset.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -289,6 +290,24 @@ bool patternOf(const TerrainCellSample& c, TerrainPattern* out, bool include_bor
   out->rel_height = c.cell.rel_height;
   out->label = c.truth.cls;
   return true;
+}
+
+double twoInputAccuracyBound(const std::vector<TerrainPattern>& cells, double scale_m,
+                             double bin_width) {
+  if (cells.empty() || !(scale_m > 0) || !(bin_width > 0)) return 0.0;
+  std::unordered_map<int64_t, std::array<uint64_t, kTerrainClasses>> bins;
+  for (const TerrainPattern& c : cells) {
+    const int k = static_cast<int>(c.label);
+    if (!std::isfinite(c.abs_height) || !std::isfinite(c.rel_height) || k >= kTerrainClasses)
+      continue;
+    const auto bin = [&](float h) {
+      return static_cast<int64_t>(std::floor(std::asinh(h / scale_m) / bin_width));
+    };
+    ++bins[cellKey(bin(c.abs_height), bin(c.rel_height))][static_cast<std::size_t>(k)];
+  }
+  uint64_t right = 0;
+  for (const auto& b : bins) right += *std::max_element(b.second.begin(), b.second.end());
+  return static_cast<double>(right) / static_cast<double>(cells.size());
 }
 
 std::vector<TerrainPattern> drawBalancedPatterns(const std::vector<TerrainPattern>& pool_in,

@@ -132,6 +132,25 @@ TEST(TerrainPatterns, BalancedDeterministicDraw) {
   EXPECT_FALSE(patternOf(s, &p, true));
 }
 
+// The two-input bound: cells apart in the inputs can all be right, cells with the same inputs
+// but other classes cannot; coarser bins merge inputs (a lower bound), bad input counts wrong.
+TEST(TerrainPatterns, TwoInputBoundCountsOnlyWhatTheInputsSeparate) {
+  std::vector<TerrainPattern> v = {{0.002f, 0.001f, TerrainClass::Navigable},
+                                   {0.02f, 0.01f, TerrainClass::PartiallyNavigable},
+                                   {0.2f, 0.05f, TerrainClass::NonNavigable}};
+  EXPECT_DOUBLE_EQ(twoInputAccuracyBound(v, 0.005, 0.03), 1.0);
+  v.push_back({0.002f, 0.001f, TerrainClass::PartiallyNavigable});  // the first's inputs
+  EXPECT_DOUBLE_EQ(twoInputAccuracyBound(v, 0.005, 0.03), 0.75);
+  v.push_back({0.002f, 0.001f, TerrainClass::Navigable});  // its bin's majority: navigable
+  EXPECT_DOUBLE_EQ(twoInputAccuracyBound(v, 0.005, 0.03), 0.8);
+  EXPECT_DOUBLE_EQ(twoInputAccuracyBound(v, 0.005, 10.0), 0.4);  // one bin: 2 of 5
+  v.push_back({NAN, 0.f, TerrainClass::Navigable});
+  EXPECT_DOUBLE_EQ(twoInputAccuracyBound(v, 0.005, 0.03), 4.0 / 6.0);
+  EXPECT_EQ(twoInputAccuracyBound({}, 0.005, 0.03), 0.0);
+  EXPECT_EQ(twoInputAccuracyBound(v, 0.0, 0.03), 0.0);
+  EXPECT_EQ(twoInputAccuracyBound(v, 0.005, -1.0), 0.0);
+}
+
 // The first 40 s of the hata world (the street with curbs and boxes): every finalized cell gets
 // a true class, the grid's methods agree with it away from class borders, and the bookkeeping
 // stays bounded by the window.

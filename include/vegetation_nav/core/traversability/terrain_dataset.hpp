@@ -106,6 +106,15 @@ bool simulateTerrainCells(const TerrainDriveConfig& config, const TerrainCellCal
 /// class (the street at a curb's foot, the curb's rim: a step's two sides). False otherwise.
 bool patternOf(const TerrainCellSample& cell, TerrainPattern* out, bool include_borders = false);
 
+/// The largest share of `cells` that any classifier of the MLP's two inputs could get right:
+/// the inputs binned in asinh(h / scale_m) units (`bin_width` wide on both axes), every bin given
+/// its most frequent label. Fitted on the very cells it scores, so an upper bound (up to splits
+/// inside a bin), the more optimistic the finer the bins: a goal above it is out of reach for
+/// any network of these inputs. Cells whose inputs are not finite count as wrong; 0 for no cells or
+/// a bad parameter.
+double twoInputAccuracyBound(const std::vector<TerrainPattern>& cells, double scale_m,
+                             double bin_width);
+
 /// Draws `count` patterns from `pool`, a third of each class (fewer if a class has fewer),
 /// deterministic in `seed`, in random order; count % 3 extra patterns go to the first classes.
 std::vector<TerrainPattern> drawBalancedPatterns(const std::vector<TerrainPattern>& pool,
