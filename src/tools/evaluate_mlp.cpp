@@ -434,7 +434,9 @@ int main(int argc, char** argv) {
     std::vector<TerrainPattern> v;
     v.reserve(cells.size());
     for (const EvalCell& c : cells) v.push_back({c.abs_height, c.rel_height, c.truth});
-    const double scale = s.mlp.input_asinh_scale_m > 0 ? s.mlp.input_asinh_scale_m : 0.005;
+    // A linear network's cells are binned in the default asinh units all the same.
+    const double scale = s.mlp.input_asinh_scale_m > 0 ? s.mlp.input_asinh_scale_m
+                                                       : TerrainMlpConfig().input_asinh_scale_m;
     std::printf("mlp_cells_right_bound_two_inputs: %.6f\n", twoInputAccuracyBound(v, scale, 0.03));
   }
   for (int t = 0; t < kTerrainClasses; ++t) {

@@ -295,14 +295,14 @@ bool patternOf(const TerrainCellSample& c, TerrainPattern* out, bool include_bor
 double twoInputAccuracyBound(const std::vector<TerrainPattern>& cells, double scale_m,
                              double bin_width) {
   if (cells.empty() || !(scale_m > 0) || !(bin_width > 0)) return 0.0;
+  const auto bin = [&](float h) {
+    return static_cast<int64_t>(std::floor(std::asinh(h / scale_m) / bin_width));
+  };
   std::unordered_map<int64_t, std::array<uint64_t, kTerrainClasses>> bins;
   for (const TerrainPattern& c : cells) {
     const int k = static_cast<int>(c.label);
     if (!std::isfinite(c.abs_height) || !std::isfinite(c.rel_height) || k >= kTerrainClasses)
       continue;
-    const auto bin = [&](float h) {
-      return static_cast<int64_t>(std::floor(std::asinh(h / scale_m) / bin_width));
-    };
     ++bins[cellKey(bin(c.abs_height), bin(c.rel_height))][static_cast<std::size_t>(k)];
   }
   uint64_t right = 0;
